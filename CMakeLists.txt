@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.18)
+project(eyesim VERSION 0.1.0 LANGUAGES CXX)
+
+# Simbody 3.7's headers do not compile as C++20 with GCC 12.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# Debian builds Simbody with assertions on, and some of its class layouts
+# depend on NDEBUG: code compiled with -DNDEBUG against it corrupts the State
+# (a segfault in realizeTopology). Never define NDEBUG here.
+foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
+  string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
+endforeach()
+
+include(GNUInstallDirs)
+find_package(Simbody 3.7 CONFIG REQUIRED)
+
+option(EYESIM_BUILD_PYTHON "Build the Python extension" ${SKBUILD})
+option(EYESIM_BUILD_TESTS "Build the C++ tests" OFF)
+
+# The core: C++ only, knows nothing of Python.
+add_library(eyesim STATIC
+  cpp/src/parameters.cpp
+  cpp/src/curves.cpp
+  cpp/src/geodesic.cpp
+  cpp/src/muscle.cpp
+  cpp/src/plant.cpp
+  cpp/src/controller.cpp
+  cpp/src/simulation.cpp)
+add_library(eyesim::eyesim ALIAS eyesim)
+target_include_directories(eyesim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(eyesim PUBLIC SimTKsimbody SimTKmath SimTKcommon)
+target_compile_options(eyesim PRIVATE -Wall -Wextra)
+set_target_properties(eyesim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(EYESIM_BUILD_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE
+    cpp/bindings/module.cpp
+    cpp/bindings/parameters.cpp
+    cpp/bindings/kinematics.cpp
+    cpp/bindings/curves.cpp
+    cpp/bindings/simulation.cpp)
+  target_link_libraries(_core PRIVATE eyesim)
+  target_compile_options(_core PRIVATE -Wall -Wextra)
+  install(TARGETS _core LIBRARY DESTINATION eyesim)
+endif()
+
+if(EYESIM_BUILD_TESTS)
+  enable_testing()
+  add_executable(eyesim_tests cpp/tests/test_core.cpp)
+  target_link_libraries(eyesim_tests PRIVATE eyesim)
+  target_compile_options(eyesim_tests PRIVATE -Wall -Wextra)
+  add_test(NAME eyesim_core COMMAND eyesim_tests)
+endif()

@@ -1,0 +1,9 @@
+#include "bindings.h"
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "eyesim C++ core (Simbody). Use the eyesim package, not this module.";
+    eyesim_py::bindParameters(m);
+    eyesim_py::bindKinematics(m);
+    eyesim_py::bindCurves(m);
+    eyesim_py::bindSimulation(m);
+}

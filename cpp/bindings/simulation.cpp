@@ -1,0 +1,93 @@
+#include "bindings.h"
+
+#include <cmath>
+
+#include "eyesim/controller.h"
+#include "eyesim/simulation.h"
+
+namespace eyesim_py {
+
+using namespace eyesim;
+
+namespace {
+
+py::array_t<double> rows(const std::vector<double>& v, py::ssize_t n, py::ssize_t width) {
+    py::array_t<double> a({n, width});
+    std::copy(v.begin(), v.begin() + n * width, a.mutable_data());
+    return a;
+}
+
+py::dict simulate(const Parameters& p, std::shared_ptr<const Controller> controller, double duration,
+                  double output_step, double accuracy, const std::string& integrator,
+                  const std::array<double, 3>& initial_q, const std::array<double, 3>& initial_u,
+                  const std::array<double, kNumMuscles>& initial_activation) {
+    SimulationOptions o;
+    o.duration = duration;
+    o.output_step = output_step;
+    o.accuracy = accuracy;
+    o.integrator = integrator;
+    o.initial_q = toVec3(initial_q);
+    o.initial_u = toVec3(initial_u);
+    o.initial_activation = initial_activation;
+    validate(o);
+    validate(p);
+    SimulationResult r;
+    {
+        py::gil_scoped_release release;
+        r = eyesim::simulate(p, std::move(controller), o);
+    }
+    const py::ssize_t n = static_cast<py::ssize_t>(r.time.size());
+    py::dict out;
+    out["time"] = py::array_t<double>(n, r.time.data());
+    out["q"] = rows(r.q, n, 3);
+    out["u"] = rows(r.u, n, 3);
+    out["tissue_torque"] = rows(r.tissue_torque, n, 3);
+    out["activation"] = rows(r.activation, n, kNumMuscles);
+    out["excitation"] = rows(r.excitation, n, kNumMuscles);
+    out["force"] = rows(r.force, n, kNumMuscles);
+    out["fiber_length"] = rows(r.fiber_length, n, kNumMuscles);
+    out["fiber_velocity"] = rows(r.fiber_velocity, n, kNumMuscles);
+    out["path_length"] = rows(r.path_length, n, kNumMuscles);
+    if (r.has_desired) {
+        out["desired_q"] = rows(r.desired_q, n, 3);
+        out["desired_u"] = rows(r.desired_u, n, 3);
+    }
+    out["steps"] = r.steps;
+    out["step_attempts"] = r.step_attempts;
+    out["rhs_evaluations"] = r.rhs_evaluations;
+    out["failure"] = r.failure;
+    return out;
+}
+
+}  // namespace
+
+void bindSimulation(py::module_& m) {
+    py::class_<Controller, std::shared_ptr<Controller>>(m, "Controller")
+        .def("desired", [](const Controller& c, double t) -> py::object {
+            SimTK::Vec3 q(0), u(0);
+            if (!c.desired(t, q, u)) return py::none();
+            return py::make_tuple(toTuple(q), toTuple(u));
+        });
+
+    py::class_<ConstantExcitation, Controller, std::shared_ptr<ConstantExcitation>>(m, "ConstantExcitation")
+        .def(py::init<const Excitations&>(), py::arg("excitation"));
+
+    py::class_<PDGains>(m, "PDGains")
+        .def(py::init<>())
+        .def_readwrite("kp_horizontal", &PDGains::kp_horizontal)
+        .def_readwrite("kd_horizontal", &PDGains::kd_horizontal)
+        .def_readwrite("kp_vertical", &PDGains::kp_vertical)
+        .def_readwrite("kd_vertical", &PDGains::kd_vertical)
+        .def_readwrite("kp_torsion", &PDGains::kp_torsion)
+        .def_readwrite("kd_torsion", &PDGains::kd_torsion);
+
+    py::class_<FixationController, Controller, std::shared_ptr<FixationController>>(m, "FixationController")
+        .def(py::init<double, double, double, double, const PDGains&>(), py::arg("horizontal"),
+             py::arg("vertical"), py::arg("velocity"), py::arg("onset"), py::arg("gains"));
+
+    m.def("simulate", &simulate, py::arg("parameters"), py::arg("controller"), py::arg("duration"),
+          py::arg("output_step"), py::arg("accuracy"), py::arg("integrator"), py::arg("initial_q"),
+          py::arg("initial_u"), py::arg("initial_activation"));
+}
+
+}  // namespace eyesim_py

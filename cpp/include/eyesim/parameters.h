@@ -1,0 +1,117 @@
+// Plain parameter data of the eye plant, and the paper's model (upat()).
+//
+// Everything is SI: metres, kilograms, newtons, seconds, radians. Points are
+// expressed in the head frame of the eye (x anterior, y superior, z lateral for
+// the right eye, origin at the globe centre); insertions are given at the
+// primary position, where the globe frame coincides with the head frame.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <SimTKcommon.h>
+
+namespace eyesim {
+
+constexpr int kNumMuscles = 6;
+constexpr int kNumCoordinates = 3;
+
+/// Muscle order used everywhere (arrays, results, bindings).
+enum Muscle : int { LR = 0, MR = 1, SR = 2, IR = 3, SO = 4, IO = 5 };
+/// Coordinate order of the globe mobilizer.
+enum Coordinate : int { AddAbd = 0, SupInf = 1, IncExc = 2 };
+
+const char* muscleName(int i);
+const char* coordinateName(int k);
+
+/// How the length of a wrapped arc is measured.
+enum class WrapArc {
+    Geodesic,       ///< exact great-circle arc (default)
+    OpenSimChords,  ///< OpenSim's WrapEllipsoid rule: N = floor(chord / 1 mm) equal chords
+};
+
+/// Active force-length curve parameters (OpenSim ActiveForceLengthCurve).
+struct ActiveForceLengthParameters {
+    double min_norm_active_fiber_length = 0.55;
+    double transition_norm_fiber_length = 0.7;
+    double max_norm_active_fiber_length = 1.8;
+    double shallow_ascending_slope = 2.4;
+    double minimum_value = 0.0;
+};
+
+/// Passive (fiber) force-length curve parameters (OpenSim FiberForceLengthCurve).
+/// A stiffness or curviness <= 0 means "OpenSim's default": stiffness at low
+/// force 0.2, stiffness at one norm force 2 / (e1 - e0), curviness 0.75.
+struct PassiveForceLengthParameters {
+    double strain_at_zero_force = -0.18;
+    double strain_at_one_norm_force = 0.4;
+    double stiffness_at_low_force = 0.0;
+    double stiffness_at_one_norm_force = 0.0;
+    double curviness = 0.0;
+};
+
+/// Force-velocity curve parameters (OpenSim ForceVelocityCurve defaults).
+struct ForceVelocityParameters {
+    double concentric_slope_at_vmax = 0.0;
+    double concentric_slope_near_vmax = 0.25;
+    double isometric_slope = 5.0;
+    double eccentric_slope_at_vmax = 0.0;
+    double eccentric_slope_near_vmax = 0.15;
+    double max_eccentric_velocity_force_multiplier = 1.4;
+    double concentric_curviness = 0.6;
+    double eccentric_curviness = 0.9;
+};
+
+struct MuscleParameters {
+    std::string name;
+    SimTK::Vec3 origin{0.0};     ///< fixed in the head
+    SimTK::Vec3 pulley{0.0};     ///< fixed in the head
+    SimTK::Vec3 insertion{0.0};  ///< fixed in the globe
+    int wrap_sphere = 0;         ///< index into Parameters::wrap_spheres
+    double max_isometric_force = 1.0;        ///< N
+    double optimal_fiber_length = 0.04;      ///< m
+    double tendon_slack_length = 0.005;      ///< m (rigid tendon)
+    double max_contraction_velocity = 4.0;   ///< optimal fiber lengths per second
+    double activation_time_constant = 0.005;    ///< s
+    double deactivation_time_constant = 0.005;  ///< s
+    ActiveForceLengthParameters active_force_length;
+    PassiveForceLengthParameters passive_force_length;
+    ForceVelocityParameters force_velocity;
+};
+
+/// A wrap sphere fixed in the globe and centred on it (as in the released
+/// model). A centred sphere is invariant under the globe's rotation, which is
+/// what makes the path's derivatives depend on the insertion's motion alone.
+struct WrapSphere {
+    std::string name;
+    double radius = 0.012;  ///< m
+};
+
+struct GlobeParameters {
+    double radius = 0.012;   ///< m
+    double mass = 0.0075;    ///< kg; inertia is that of a solid sphere, 2/5 m r^2
+};
+
+/// Passive orbital tissue torque on each coordinate: -kp q - kc q^3 - kd qdot.
+struct TissueParameters {
+    double linear_stiffness = 2.225e-3;  ///< N m / rad
+    double cubic_stiffness = 34.53e-3;   ///< N m / rad^3 (paper; the released model uses 34.5297e-4)
+    double damping = 2e-3;               ///< N m s / rad
+};
+
+struct Parameters {
+    GlobeParameters globe;
+    std::array<MuscleParameters, kNumMuscles> muscles;
+    std::array<WrapSphere, 2> wrap_spheres;  ///< recti, obliques
+    TissueParameters tissue;
+    WrapArc wrap_arc = WrapArc::Geodesic;
+};
+
+/// The model of Filip, Stanev & Moustakas (2018), with the SO path as in the
+/// released OpenSim model (the paper's table swaps its origin and pulley).
+Parameters upat();
+
+/// Throws std::invalid_argument naming the offending field if p is unusable.
+void validate(const Parameters& p);
+
+}  // namespace eyesim

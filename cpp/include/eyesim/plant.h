@@ -1,0 +1,73 @@
+// The eye plant as a component of a Simbody system: a globe on a three-angle
+// mobilizer, six muscles wrapping over spheres fixed in the globe, and the
+// orbital tissue torque. It can be added under any mobilized body (a head).
+#pragma once
+
+#include <memory>
+
+#include <Simbody.h>
+
+#include "eyesim/controller.h"
+#include "eyesim/geodesic.h"
+#include "eyesim/muscle.h"
+#include "eyesim/parameters.h"
+
+namespace eyesim {
+
+class EyePlant {
+public:
+    /// Adds the globe under `parent` with the eye (head) frame at X_parent_eye,
+    /// the muscles and the tissue to the given subsystems. Throws
+    /// std::invalid_argument for unusable parameters.
+    EyePlant(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
+             const SimTK::MobilizedBody& parent, const SimTK::Transform& X_parent_eye,
+             const Parameters& parameters);
+
+    int numMuscles() const { return kNumMuscles; }
+    int numCoordinates() const { return kNumCoordinates; }
+    const Parameters& parameters() const;
+    const MuscleCurves& curves(int muscle) const;
+    const SimTK::MobilizedBody& globe() const;
+
+    /// The controller that sets the excitations; without one, the excitations
+    /// stored in the state (setExcitations) are used.
+    void setController(std::shared_ptr<const Controller> controller);
+    std::shared_ptr<const Controller> controller() const;
+
+    // State access. Coordinates in rad, speeds in rad/s (u = qdot).
+    double coordinate(const SimTK::State& s, int k) const;
+    double speed(const SimTK::State& s, int k) const;
+    SimTK::Vec3 coordinates(const SimTK::State& s) const;
+    SimTK::Vec3 speeds(const SimTK::State& s) const;
+    void setCoordinates(SimTK::State& s, const SimTK::Vec3& q) const;
+    void setSpeeds(SimTK::State& s, const SimTK::Vec3& u) const;
+
+    double activation(const SimTK::State& s, int i) const;
+    void setActivation(SimTK::State& s, int i, double a) const;
+    /// Excitations used when no controller is attached.
+    void setExcitations(SimTK::State& s, const Excitations& e) const;
+
+    // Kinematics (need Stage::Position / Velocity).
+    double pathLength(const SimTK::State& s, int i) const;
+    double lengtheningSpeed(const SimTK::State& s, int i) const;
+    double momentArm(const SimTK::State& s, int i, int k) const;
+    bool isWrapping(const SimTK::State& s, int i) const;
+    PathGeometry path(const SimTK::State& s, int i) const;
+
+    // Dynamics (need Stage::Dynamics).
+    double excitation(const SimTK::State& s, int i) const;  ///< after clamping to [0, 1]
+    double force(const SimTK::State& s, int i) const;       ///< tension, N
+    FiberState fiber(const SimTK::State& s, int i) const;
+    double tissueTorque(const SimTK::State& s, int k) const;  ///< N m (Stage::Velocity)
+
+    /// Generalized forces (N m) muscle i alone applies to the globe coordinates,
+    /// from the spatial forces the element applies (Stage::Dynamics).
+    SimTK::Vec3 muscleGeneralizedForce(const SimTK::State& s, int i) const;
+
+    struct Impl;
+
+private:
+    std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace eyesim

@@ -1,0 +1,125 @@
+#include "eyesim/simulation.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "eyesim/plant.h"
+
+namespace eyesim {
+
+using namespace SimTK;
+
+void validate(const SimulationOptions& o) {
+    auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+    if (!(std::isfinite(o.duration) && o.duration > 0)) bad("duration_s must be finite and > 0");
+    if (!(std::isfinite(o.output_step) && o.output_step > 0)) bad("output_step_s must be finite and > 0");
+    if (o.output_step > o.duration) bad("output_step_s must not exceed duration_s");
+    if (!(o.accuracy > 0 && o.accuracy < 1)) bad("accuracy must be in (0, 1)");
+    if (o.duration / o.output_step > 5e7) bad("duration_s / output_step_s gives more than 5e7 samples");
+    for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(o.initial_q[k]) || !std::isfinite(o.initial_u[k])) bad("initial_q and initial_u must be finite");
+    for (double a : o.initial_activation)
+        if (!std::isnan(a) && !(a >= 0 && a <= 1)) bad("initial_activation must be in [0, 1]");
+    if (o.integrator != "rk-merson" && o.integrator != "rk3" && o.integrator != "rk-feldberg" && o.integrator != "cpodes")
+        bad("integrator must be one of rk-merson, rk3, rk-feldberg, cpodes");
+}
+
+namespace {
+
+std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const MultibodySystem& system) {
+    if (name == "rk3") return std::make_unique<RungeKutta3Integrator>(system);
+    if (name == "rk-feldberg") return std::make_unique<RungeKuttaFeldbergIntegrator>(system);
+    if (name == "cpodes") return std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
+    return std::make_unique<RungeKuttaMersonIntegrator>(system);
+}
+
+void record(const EyePlant& eye, const State& s, const Controller* c, SimulationResult& r) {
+    r.time.push_back(s.getTime());
+    for (int k = 0; k < kNumCoordinates; ++k) {
+        r.q.push_back(eye.coordinate(s, k));
+        r.u.push_back(eye.speed(s, k));
+        r.tissue_torque.push_back(eye.tissueTorque(s, k));
+    }
+    for (int i = 0; i < kNumMuscles; ++i) {
+        const FiberState f = eye.fiber(s, i);
+        r.activation.push_back(eye.activation(s, i));
+        r.excitation.push_back(eye.excitation(s, i));
+        r.force.push_back(f.tension);
+        r.fiber_length.push_back(f.fiber_length);
+        r.fiber_velocity.push_back(f.fiber_velocity);
+        r.path_length.push_back(f.fiber_length + eye.parameters().muscles[i].tendon_slack_length);
+    }
+    Vec3 dq(0), du(0);
+    if (c && c->desired(s.getTime(), dq, du)) {
+        r.has_desired = true;
+        for (int k = 0; k < 3; ++k) { r.desired_q.push_back(dq[k]); r.desired_u.push_back(du[k]); }
+    }
+}
+
+}  // namespace
+
+SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller> controller,
+                          const SimulationOptions& o) {
+    validate(o);
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    EyePlant eye(matter, forces, matter.Ground(), Transform(), p);
+    eye.setController(controller);
+    State state = system.realizeTopology();
+    eye.setCoordinates(state, o.initial_q);
+    eye.setSpeeds(state, o.initial_u);
+    // Start the activations at equilibrium with the starting excitations, so
+    // that an eye meant to hold still does not jerk while they rise from 0.
+    system.realize(state, Stage::Dynamics);
+    Excitations u0;
+    for (int i = 0; i < kNumMuscles; ++i) u0[i] = eye.excitation(state, i);
+    for (int i = 0; i < kNumMuscles; ++i)
+        eye.setActivation(state, i, std::isnan(o.initial_activation[i]) ? u0[i] : o.initial_activation[i]);
+
+    std::unique_ptr<Integrator> integ = makeIntegrator(o.integrator, system);
+    integ->setAccuracy(o.accuracy);
+    integ->setAllowInterpolation(false);
+    integ->setProjectEveryStep(false);
+    integ->initialize(state);
+
+    const long n = static_cast<long>(std::floor(o.duration / o.output_step + 1e-9));
+    SimulationResult r;
+    r.time.reserve(n + 1);
+    system.realize(integ->getState(), Stage::Dynamics);
+    record(eye, integ->getState(), controller.get(), r);
+    for (long k = 1; k <= n; ++k) {
+        const double t = k * o.output_step;
+        try {
+            integ->stepTo(t);
+        } catch (const std::exception& e) {
+            r.failure = e.what();
+            break;
+        }
+        if (integ->isSimulationOver() && integ->getTime() < t) {
+            std::ostringstream os;
+            os << "integration stopped at t = " << integ->getTime() << " s: "
+               << Integrator::getTerminationReasonString(integ->getTerminationReason());
+            r.failure = os.str();
+            break;
+        }
+        const State& s = integ->getState();
+        system.realize(s, Stage::Dynamics);
+        record(eye, s, controller.get(), r);
+        bool finite = true;
+        for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(r.q[r.q.size() - 1 - j]) && std::isfinite(r.u[r.u.size() - 1 - j]);
+        if (!finite) {
+            std::ostringstream os;
+            os << "state became non-finite at t = " << t << " s";
+            r.failure = os.str();
+            break;
+        }
+    }
+    r.steps = integ->getNumStepsTaken();
+    r.step_attempts = integ->getNumStepsAttempted();
+    r.rhs_evaluations = integ->getNumRealizations();
+    return r;
+}
+
+}  // namespace eyesim
