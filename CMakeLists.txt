@@ -18,7 +18,12 @@ endforeach()
 include(GNUInstallDirs)
 find_package(Simbody 3.7 CONFIG REQUIRED)
 
-option(EYESIM_BUILD_PYTHON "Build the Python extension" ${SKBUILD})
+if(DEFINED SKBUILD)
+  set(_eyesim_python_default ON)
+else()
+  set(_eyesim_python_default OFF)
+endif()
+option(EYESIM_BUILD_PYTHON "Build the Python extension" ${_eyesim_python_default})
 option(EYESIM_BUILD_TESTS "Build the C++ tests" OFF)
 
 # The core: C++ only, knows nothing of Python.

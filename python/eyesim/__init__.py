@@ -1,0 +1,32 @@
+"""eyesim: the human eye plant (globe, six extraocular muscles, orbital
+tissue) of Filip, Stanev & Moustakas (2018), simulated on Simbody.
+
+SI units and radians everywhere; degrees only in parameters named ``*_deg``.
+Coordinates: add_abd (+ adduction), sup_inf (+ elevation), inc_exc
+(+ excyclotorsion for this right eye). Muscles: LR, MR, SR, IR, SO, IO.
+"""
+
+from .controllers import ConstantExcitation, Controller, FixationController
+from .model import (
+    COORDINATE_NAMES,
+    MUSCLE_NAMES,
+    ActiveForceLength,
+    Curve,
+    ForceVelocity,
+    Globe,
+    Model,
+    Muscle,
+    MuscleCurves,
+    PassiveForceLength,
+    Tissue,
+)
+from .results import Result
+from .simulation import SimulationError, simulate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "COORDINATE_NAMES", "MUSCLE_NAMES", "ActiveForceLength", "ConstantExcitation", "Controller",
+    "Curve", "FixationController", "ForceVelocity", "Globe", "Model", "Muscle", "MuscleCurves",
+    "PassiveForceLength", "Result", "SimulationError", "Tissue", "simulate",
+]

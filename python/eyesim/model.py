@@ -1,0 +1,354 @@
+"""The eye plant's parameters as immutable data, and its kinematics.
+
+Everything is SI and radians. Points are in the head frame of the eye:
+x anterior, y superior, z lateral (right eye), origin at the globe centre.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from . import _core
+from ._validation import as_gazes
+
+MUSCLE_NAMES: tuple[str, ...] = ("LR", "MR", "SR", "IR", "SO", "IO")
+COORDINATE_NAMES: tuple[str, ...] = ("add_abd", "sup_inf", "inc_exc")
+WRAP_SPHERES: tuple[str, ...] = ("recti", "obliques")
+WrapArc = Literal["geodesic", "opensim_chords"]
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class ActiveForceLength:
+    """OpenSim ActiveForceLengthCurve parameters (normalized fiber lengths)."""
+
+    min_norm_active_fiber_length: float = 0.55
+    transition_norm_fiber_length: float = 0.7
+    max_norm_active_fiber_length: float = 1.8
+    shallow_ascending_slope: float = 2.4
+    minimum_value: float = 0.0
+
+
+@dataclass(frozen=True)
+class PassiveForceLength:
+    """OpenSim FiberForceLengthCurve parameters; 0 means OpenSim's default
+    (stiffness at low force 0.2, at one norm force 2 / (e1 - e0), curviness 0.75)."""
+
+    strain_at_zero_force: float = -0.18
+    strain_at_one_norm_force: float = 0.4
+    stiffness_at_low_force: float = 0.0
+    stiffness_at_one_norm_force: float = 0.0
+    curviness: float = 0.0
+
+
+@dataclass(frozen=True)
+class ForceVelocity:
+    """OpenSim ForceVelocityCurve parameters (its defaults)."""
+
+    concentric_slope_at_vmax: float = 0.0
+    concentric_slope_near_vmax: float = 0.25
+    isometric_slope: float = 5.0
+    eccentric_slope_at_vmax: float = 0.0
+    eccentric_slope_near_vmax: float = 0.15
+    max_eccentric_velocity_force_multiplier: float = 1.4
+    concentric_curviness: float = 0.6
+    eccentric_curviness: float = 0.9
+
+
+@dataclass(frozen=True)
+class Muscle:
+    """One extraocular muscle: path points (m) and Millard parameters."""
+
+    name: str
+    origin: Vec3
+    pulley: Vec3
+    insertion: Vec3
+    wrap_sphere: str = "recti"
+    max_isometric_force: float = 1.0  # N
+    optimal_fiber_length: float = 0.04  # m
+    tendon_slack_length: float = 0.005  # m, rigid tendon
+    max_contraction_velocity: float = 4.0  # optimal fiber lengths per second
+    activation_time_constant: float = 0.005  # s
+    deactivation_time_constant: float = 0.005  # s
+    active_force_length: ActiveForceLength = ActiveForceLength()
+    passive_force_length: PassiveForceLength = PassiveForceLength()
+    force_velocity: ForceVelocity = ForceVelocity()
+
+
+@dataclass(frozen=True)
+class Globe:
+    radius: float = 0.012  # m
+    mass: float = 0.0075  # kg
+
+    @property
+    def inertia(self) -> float:
+        """Moment of inertia of the solid sphere, 2/5 m r^2 (kg m^2)."""
+        return 0.4 * self.mass * self.radius**2
+
+
+@dataclass(frozen=True)
+class Tissue:
+    """Passive orbital tissue torque on each coordinate: -kp q - kc q^3 - kd qdot."""
+
+    linear_stiffness: float = 2.225e-3  # N m / rad
+    cubic_stiffness: float = 34.53e-3  # N m / rad^3 (the released model: 34.5297e-4)
+    damping: float = 2e-3  # N m s / rad
+
+
+def _replace(obj: Any, what: str, changes: dict[str, Any]) -> Any:
+    allowed = {f.name for f in dataclasses.fields(obj)}
+    unknown = sorted(set(changes) - allowed)
+    if unknown:
+        raise ValueError(f"{what} has no parameter {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}")
+    return dataclasses.replace(obj, **changes)
+
+
+@dataclass(frozen=True)
+class Model:
+    """The eye plant: globe, six muscles (LR, MR, SR, IR, SO, IO), wrap spheres
+    and tissue. Build it with :meth:`upat` and derive variants with the
+    ``with_*`` methods; instances are immutable and validated on creation."""
+
+    globe: Globe
+    muscles: tuple[Muscle, ...]
+    tissue: Tissue
+    wrap_sphere_radius: tuple[float, float] = (0.012, 0.012)  # recti, obliques (m)
+    wrap_arc: WrapArc = "geodesic"
+    _parameters: Any = field(init=False, repr=False, compare=False, hash=False)
+
+    def __post_init__(self) -> None:
+        if tuple(m.name for m in self.muscles) != MUSCLE_NAMES:
+            raise ValueError(f"muscles must be, in order, {MUSCLE_NAMES}")
+        if self.wrap_arc not in ("geodesic", "opensim_chords"):
+            raise ValueError(f"wrap_arc must be 'geodesic' or 'opensim_chords', not {self.wrap_arc!r}")
+        for m in self.muscles:
+            if m.wrap_sphere not in WRAP_SPHERES:
+                raise ValueError(f"{m.name}.wrap_sphere must be one of {WRAP_SPHERES}, not {m.wrap_sphere!r}")
+        object.__setattr__(self, "_parameters", _to_core(self))
+
+    # -- construction --------------------------------------------------------
+    @classmethod
+    def upat(cls) -> "Model":
+        """The model of Filip, Stanev & Moustakas (2018): paper parameters, SO
+        path and vmax as in the released OpenSim model, kc = 34.53e-3."""
+        return _from_core(_core.upat())
+
+    def with_muscle(self, name: str, **changes: Any) -> "Model":
+        """A copy with muscle ``name``'s parameters changed."""
+        i = self.muscle_index(name)
+        muscles = list(self.muscles)
+        muscles[i] = _replace(muscles[i], f"muscle {name}", changes)
+        return dataclasses.replace(self, muscles=tuple(muscles))
+
+    def with_tissue(self, **changes: float) -> "Model":
+        """A copy with tissue constants changed (linear_stiffness, cubic_stiffness, damping)."""
+        return dataclasses.replace(self, tissue=_replace(self.tissue, "tissue", changes))
+
+    def with_globe(self, **changes: float) -> "Model":
+        return dataclasses.replace(self, globe=_replace(self.globe, "globe", changes))
+
+    def with_wrap_arc(self, rule: WrapArc) -> "Model":
+        """``"geodesic"`` (exact arc, default) or ``"opensim_chords"`` (OpenSim's
+        WrapEllipsoid length: N = floor(chord / 1 mm) equal chords). The rule
+        changes path LENGTHS only; moment arms, lengthening speeds and force
+        directions stay the exact geodesic's, as in OpenSim."""
+        return dataclasses.replace(self, wrap_arc=rule)
+
+    # -- names -----------------------------------------------------------------
+    @property
+    def muscle_names(self) -> tuple[str, ...]:
+        return MUSCLE_NAMES
+
+    @property
+    def coordinate_names(self) -> tuple[str, ...]:
+        return COORDINATE_NAMES
+
+    def muscle_index(self, name: str) -> int:
+        if name not in MUSCLE_NAMES:
+            raise ValueError(f"unknown muscle {name!r}; muscles are {', '.join(MUSCLE_NAMES)}")
+        return MUSCLE_NAMES.index(name)
+
+    def coordinate_index(self, name: str) -> int:
+        if name not in COORDINATE_NAMES:
+            raise ValueError(f"unknown coordinate {name!r}; coordinates are {', '.join(COORDINATE_NAMES)}")
+        return COORDINATE_NAMES.index(name)
+
+    def muscle(self, name: str) -> Muscle:
+        return self.muscles[self.muscle_index(name)]
+
+    # -- kinematics (vectorised over any leading shape of q, radians) -----------
+    def kinematics(self, q: Any) -> dict[str, np.ndarray]:
+        """``path_length`` (..., 6) m, ``moment_arm`` (..., 6, 3) m and
+        ``wrapping`` (..., 6) bool at gazes ``q`` (..., 3) rad."""
+        flat, lead = as_gazes(q, "q")
+        out = _core.kinematics(self._parameters, flat)
+        return {
+            "path_length": out["path_length"].reshape(lead + (6,)),
+            "moment_arm": out["moment_arm"].reshape(lead + (6, 3)),
+            "wrapping": out["wrapping"].reshape(lead + (6,)),
+        }
+
+    def path_lengths(self, q: Any) -> np.ndarray:
+        """Muscle-tendon path lengths (..., 6) in m."""
+        return self.kinematics(q)["path_length"]
+
+    def moment_arms(self, q: Any) -> np.ndarray:
+        """Moment arms (..., 6, 3) in m, OpenSim's sign: r = -dL/dq."""
+        return self.kinematics(q)["moment_arm"]
+
+    def is_wrapping(self, q: Any) -> np.ndarray:
+        """Whether each path touches its wrap sphere (..., 6)."""
+        return self.kinematics(q)["wrapping"]
+
+    def lengthening_speeds(self, q: Any, u: Any) -> np.ndarray:
+        """dL/dt (..., 6) in m/s at gazes q with coordinate speeds u (rad/s)."""
+        fq, lead = as_gazes(q, "q")
+        fu, lead_u = as_gazes(u, "u")
+        if lead_u != lead:
+            raise ValueError(f"q and u must have the same shape, got {lead + (3,)} and {lead_u + (3,)}")
+        return _core.lengthening_speeds(self._parameters, fq, fu).reshape(lead + (6,))
+
+    def path(self, muscle: str, q: Any = (0.0, 0.0, 0.0)) -> dict[str, Any]:
+        """Geometry of one path at one gaze (points in the head frame)."""
+        flat, lead = as_gazes(q, "q")
+        if lead != ():
+            raise ValueError("path() takes a single gaze q of shape (3,)")
+        return _core.path(self._parameters, self.muscle_index(muscle), tuple(flat[0]))
+
+    def curves(self, muscle: str) -> "MuscleCurves":
+        """The muscle's active force-length, passive force-length and
+        force-velocity curves, as OpenSim 4.6 builds them."""
+        return MuscleCurves(self._parameters.muscles[self.muscle_index(muscle)])
+
+
+class Curve:
+    """A Millard curve y(x); evaluable on arrays of any shape."""
+
+    def __init__(self, core_curve: Any, name: str) -> None:
+        self._c = core_curve
+        self.name = name
+
+    def __call__(self, x: Any) -> np.ndarray:
+        return self.derivative(x, 0)
+
+    def derivative(self, x: Any, order: int = 1) -> np.ndarray:
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, not {order!r}")
+        arr = np.asarray(x, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{self.name}: x must be finite")
+        return self._c.derivative(arr, order)
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return self._c.domain
+
+    def __repr__(self) -> str:
+        return f"Curve({self.name}, domain={self.domain})"
+
+
+class MuscleCurves:
+    """The three curves of one muscle."""
+
+    def __init__(self, m: Any) -> None:
+        self.active_force_length = Curve(_core.active_force_length_curve(m.active_force_length), "active_force_length")
+        self.passive_force_length = Curve(_core.passive_force_length_curve(m.passive_force_length), "passive_force_length")
+        self.force_velocity = Curve(_core.force_velocity_curve(m.force_velocity), "force_velocity")
+
+
+# -- conversion to and from the C++ parameters -----------------------------------
+
+def _copy_fields(src: Any, dst: Any, cls: type) -> Any:
+    for f in dataclasses.fields(cls):
+        setattr(dst, f.name, getattr(src, f.name))
+    return dst
+
+
+def _to_core(model: Model) -> Any:
+    p = _core.Parameters()
+    for value, what in [(model.globe.radius, "globe.radius"), (model.globe.mass, "globe.mass")]:
+        _check_number(value, what)
+    p.globe = _copy_fields(model.globe, _core.GlobeParameters(), Globe)
+    p.tissue = _copy_fields(model.tissue, _core.TissueParameters(), Tissue)
+    spheres = []
+    for name, radius in zip(WRAP_SPHERES, model.wrap_sphere_radius):
+        s = _core.WrapSphere()
+        s.name, s.radius = name, _check_number(radius, f"wrap sphere {name} radius")
+        spheres.append(s)
+    p.wrap_spheres = spheres
+    muscles = []
+    for m in model.muscles:
+        c = _core.MuscleParameters()
+        for f in dataclasses.fields(Muscle):
+            v = getattr(m, f.name)
+            if f.name in ("origin", "pulley", "insertion"):
+                v = _check_point(v, f"{m.name}.{f.name}")
+            elif f.name == "wrap_sphere":
+                v = WRAP_SPHERES.index(v)
+            elif f.name == "active_force_length":
+                v = _copy_fields(v, _core.ActiveForceLengthParameters(), ActiveForceLength)
+            elif f.name == "passive_force_length":
+                v = _copy_fields(v, _core.PassiveForceLengthParameters(), PassiveForceLength)
+            elif f.name == "force_velocity":
+                v = _copy_fields(v, _core.ForceVelocityParameters(), ForceVelocity)
+            elif f.name != "name":
+                v = _check_number(v, f"{m.name}.{f.name}")
+            setattr(c, f.name, v)
+        muscles.append(c)
+    p.muscles = muscles
+    p.wrap_arc = model.wrap_arc
+    _core.validate(p)  # ValueError naming the field and the allowed range
+    return p
+
+
+def _check_number(v: Any, what: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{what} must be a number, not {type(v).__name__}")
+    if not np.isfinite(v):
+        raise ValueError(f"{what} must be finite, got {v}")
+    return float(v)
+
+
+def _check_point(v: Any, what: str) -> tuple[float, float, float]:
+    arr = np.asarray(v, dtype=float)
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} must be 3 finite numbers (m), got {v!r}")
+    return (float(arr[0]), float(arr[1]), float(arr[2]))
+
+
+def _from_core(p: Any) -> Model:
+    def data(cls: type, src: Any) -> Any:
+        return cls(**{f.name: getattr(src, f.name) for f in dataclasses.fields(cls)})
+
+    muscles = []
+    for c in p.muscles:
+        muscles.append(
+            Muscle(
+                name=c.name,
+                origin=tuple(c.origin),
+                pulley=tuple(c.pulley),
+                insertion=tuple(c.insertion),
+                wrap_sphere=WRAP_SPHERES[c.wrap_sphere],
+                max_isometric_force=c.max_isometric_force,
+                optimal_fiber_length=c.optimal_fiber_length,
+                tendon_slack_length=c.tendon_slack_length,
+                max_contraction_velocity=c.max_contraction_velocity,
+                activation_time_constant=c.activation_time_constant,
+                deactivation_time_constant=c.deactivation_time_constant,
+                active_force_length=data(ActiveForceLength, c.active_force_length),
+                passive_force_length=data(PassiveForceLength, c.passive_force_length),
+                force_velocity=data(ForceVelocity, c.force_velocity),
+            )
+        )
+    return Model(
+        globe=data(Globe, p.globe),
+        muscles=tuple(muscles),
+        tissue=data(Tissue, p.tissue),
+        wrap_sphere_radius=tuple(s.radius for s in p.wrap_spheres),
+        wrap_arc=p.wrap_arc,
+    )
