@@ -85,6 +85,24 @@ void bindSimulation(py::module_& m) {
         .def(py::init<double, double, double, double, const PDGains&>(), py::arg("horizontal"),
              py::arg("vertical"), py::arg("velocity"), py::arg("onset"), py::arg("gains"));
 
+    m.def("evaluate_muscles", [](const Parameters& p, const std::array<double, 3>& q, const std::array<double, 3>& u,
+                                 const std::array<double, kNumMuscles>& a) {
+        validate(p);
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(q[k]) || !std::isfinite(u[k])) throw std::invalid_argument("q and u must be finite");
+        for (double x : a)
+            if (!(x >= 0 && x <= 1)) throw std::invalid_argument("activation must be in [0, 1]");
+        const MuscleEvaluation e = evaluateMuscles(p, toVec3(q), toVec3(u), a);
+        py::array_t<double> gf({kNumMuscles, 3});
+        for (int i = 0; i < kNumMuscles; ++i)
+            for (int k = 0; k < 3; ++k) gf.mutable_at(i, k) = e.generalized_force[i][k];
+        py::dict out;
+        out["tension"] = py::array_t<double>(kNumMuscles, e.tension.data());
+        out["generalized_force"] = gf;
+        out["lengthening_speed"] = py::array_t<double>(kNumMuscles, e.lengthening_speed.data());
+        return out;
+    });
+
     m.def("simulate", &simulate, py::arg("parameters"), py::arg("controller"), py::arg("duration"),
           py::arg("output_step"), py::arg("accuracy"), py::arg("integrator"), py::arg("initial_q"),
           py::arg("initial_u"), py::arg("initial_activation"));

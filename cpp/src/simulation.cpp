@@ -123,3 +123,27 @@ SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller>
 }
 
 }  // namespace eyesim
+
+namespace eyesim {
+
+MuscleEvaluation evaluateMuscles(const Parameters& p, const Vec3& q, const Vec3& u,
+                                 const std::array<double, kNumMuscles>& activation) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    EyePlant eye(matter, forces, matter.Ground(), Transform(), p);
+    State s = system.realizeTopology();
+    eye.setCoordinates(s, q);
+    eye.setSpeeds(s, u);
+    for (int i = 0; i < kNumMuscles; ++i) eye.setActivation(s, i, activation[i]);
+    system.realize(s, Stage::Dynamics);
+    MuscleEvaluation e;
+    for (int i = 0; i < kNumMuscles; ++i) {
+        e.tension[i] = eye.force(s, i);
+        e.generalized_force[i] = eye.muscleGeneralizedForce(s, i);
+        e.lengthening_speed[i] = eye.lengtheningSpeed(s, i);
+    }
+    return e;
+}
+
+}  // namespace eyesim

@@ -213,6 +213,19 @@ class Model:
             raise ValueError(f"q and u must have the same shape, got {lead + (3,)} and {lead_u + (3,)}")
         return _core.lengthening_speeds(self._parameters, fq, fu).reshape(lead + (6,))
 
+    def muscle_forces(self, q: Any, u: Any = (0.0, 0.0, 0.0), activation: Any = (0.0,) * 6) -> dict[str, np.ndarray]:
+        """Evaluate the muscles through the Simbody force element at one state:
+        ``tension`` (6,) N, ``generalized_force`` (6, 3) N m each muscle applies
+        to (add_abd, sup_inf, inc_exc), ``lengthening_speed`` (6,) m/s."""
+        fq, lq = as_gazes(q, "q")
+        fu, lu = as_gazes(u, "u")
+        if lq != () or lu != ():
+            raise ValueError("muscle_forces() takes a single state: q and u of shape (3,)")
+        a = np.asarray(activation, dtype=float)
+        if a.shape != (6,) or not np.all((a >= 0) & (a <= 1)):
+            raise ValueError(f"activation must be 6 numbers in [0, 1], got {activation!r}")
+        return _core.evaluate_muscles(self._parameters, tuple(fq[0]), tuple(fu[0]), [float(x) for x in a])
+
     def path(self, muscle: str, q: Any = (0.0, 0.0, 0.0)) -> dict[str, Any]:
         """Geometry of one path at one gaze (points in the head frame)."""
         flat, lead = as_gazes(q, "q")

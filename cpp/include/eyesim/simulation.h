@@ -43,3 +43,19 @@ SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller>
                           const SimulationOptions& options);
 
 }  // namespace eyesim
+
+namespace eyesim {
+
+/// The muscles of a plant at one state, evaluated through the Simbody force
+/// element (not the kinematics functions): tensions (N), the generalized
+/// forces (N m) each muscle applies to the three coordinates, and lengthening
+/// speeds (m/s).
+struct MuscleEvaluation {
+    std::array<double, kNumMuscles> tension{};
+    std::array<SimTK::Vec3, kNumMuscles> generalized_force;
+    std::array<double, kNumMuscles> lengthening_speed{};
+};
+MuscleEvaluation evaluateMuscles(const Parameters& p, const SimTK::Vec3& q, const SimTK::Vec3& u,
+                                 const std::array<double, kNumMuscles>& activation);
+
+}  // namespace eyesim
