@@ -1,0 +1,36 @@
+# Two entry points on a fresh Debian machine (each installs what is missing):
+#   make demo   a saccade simulation and its plot, in out/saccade/
+#   make test   the C++ and Python test suites
+VENV ?= .venv
+PY := $(VENV)/bin/python
+DEBS := libsimbody-dev libeigen3-dev
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+SOURCES := $(shell find cpp python -type f) CMakeLists.txt pyproject.toml
+
+.PHONY: demo test debs cpp-test clean
+
+debs:
+	@dpkg -s $(DEBS) >/dev/null 2>&1 || { $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $(DEBS); }
+
+$(VENV)/.installed: $(SOURCES) | debs
+	@test -x $(PY) || python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q '.[test]'
+	@touch $@
+
+demo: $(VENV)/.installed
+	$(VENV)/bin/eyesim saccade --horizontal-deg -15 --vertical-deg 0 --velocity-deg-s 600 --out out/saccade
+
+build/cpp/eyesim_tests: $(SOURCES) | debs
+	cmake -S . -B build/cpp -DEYESIM_BUILD_TESTS=ON -DEYESIM_BUILD_PYTHON=OFF >/dev/null
+	cmake --build build/cpp -j2
+
+cpp-test: build/cpp/eyesim_tests
+	cd build/cpp && ctest --output-on-failure
+
+test: $(VENV)/.installed cpp-test
+	cd tests && ../$(PY) -m pytest -q ..
+
+clean:
+	rm -rf build out $(VENV)
