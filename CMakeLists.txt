@@ -34,6 +34,7 @@ add_library(eyesim STATIC
   cpp/src/muscle.cpp
   cpp/src/plant.cpp
   cpp/src/controller.cpp
+  cpp/src/statics.cpp
   cpp/src/simulation.cpp)
 add_library(eyesim::eyesim ALIAS eyesim)
 target_include_directories(eyesim PUBLIC
@@ -51,6 +52,7 @@ if(EYESIM_BUILD_PYTHON)
     cpp/bindings/parameters.cpp
     cpp/bindings/kinematics.cpp
     cpp/bindings/curves.cpp
+    cpp/bindings/controllers.cpp
     cpp/bindings/simulation.cpp)
   target_link_libraries(_core PRIVATE eyesim)
   target_compile_options(_core PRIVATE -Wall -Wextra)

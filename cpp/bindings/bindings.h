@@ -14,6 +14,7 @@ namespace py = pybind11;
 void bindParameters(py::module_& m);
 void bindKinematics(py::module_& m);
 void bindCurves(py::module_& m);
+void bindControllers(py::module_& m);
 void bindSimulation(py::module_& m);
 
 inline py::tuple toTuple(const SimTK::Vec3& v) { return py::make_tuple(v[0], v[1], v[2]); }

@@ -5,5 +5,6 @@ PYBIND11_MODULE(_core, m) {
     eyesim_py::bindParameters(m);
     eyesim_py::bindKinematics(m);
     eyesim_py::bindCurves(m);
+    eyesim_py::bindControllers(m);
     eyesim_py::bindSimulation(m);
 }

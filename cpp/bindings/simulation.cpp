@@ -2,8 +2,10 @@
 
 #include <cmath>
 
+#include "callback.h"
 #include "eyesim/controller.h"
 #include "eyesim/simulation.h"
+#include "eyesim/statics.h"
 
 namespace eyesim_py {
 
@@ -32,10 +34,15 @@ py::dict simulate(const Parameters& p, std::shared_ptr<const Controller> control
     validate(o);
     validate(p);
     SimulationResult r;
-    {
+    auto callback = std::dynamic_pointer_cast<const CallbackController>(controller);
+    try {
         py::gil_scoped_release release;
         r = eyesim::simulate(p, std::move(controller), o);
+    } catch (const std::exception&) {
+        if (callback) callback->rethrowPending();  // the Python exception, not our wrapper
+        throw;
     }
+    if (callback) callback->rethrowPending();
     const py::ssize_t n = static_cast<py::ssize_t>(r.time.size());
     py::dict out;
     out["time"] = py::array_t<double>(n, r.time.data());
@@ -62,29 +69,6 @@ py::dict simulate(const Parameters& p, std::shared_ptr<const Controller> control
 }  // namespace
 
 void bindSimulation(py::module_& m) {
-    py::class_<Controller, std::shared_ptr<Controller>>(m, "Controller")
-        .def("desired", [](const Controller& c, double t) -> py::object {
-            SimTK::Vec3 q(0), u(0);
-            if (!c.desired(t, q, u)) return py::none();
-            return py::make_tuple(toTuple(q), toTuple(u));
-        });
-
-    py::class_<ConstantExcitation, Controller, std::shared_ptr<ConstantExcitation>>(m, "ConstantExcitation")
-        .def(py::init<const Excitations&>(), py::arg("excitation"));
-
-    py::class_<PDGains>(m, "PDGains")
-        .def(py::init<>())
-        .def_readwrite("kp_horizontal", &PDGains::kp_horizontal)
-        .def_readwrite("kd_horizontal", &PDGains::kd_horizontal)
-        .def_readwrite("kp_vertical", &PDGains::kp_vertical)
-        .def_readwrite("kd_vertical", &PDGains::kd_vertical)
-        .def_readwrite("kp_torsion", &PDGains::kp_torsion)
-        .def_readwrite("kd_torsion", &PDGains::kd_torsion);
-
-    py::class_<FixationController, Controller, std::shared_ptr<FixationController>>(m, "FixationController")
-        .def(py::init<double, double, double, double, const PDGains&>(), py::arg("horizontal"),
-             py::arg("vertical"), py::arg("velocity"), py::arg("onset"), py::arg("gains"));
-
     m.def("evaluate_muscles", [](const Parameters& p, const std::array<double, 3>& q, const std::array<double, 3>& u,
                                  const std::array<double, kNumMuscles>& a) {
         validate(p);
@@ -102,6 +86,16 @@ void bindSimulation(py::module_& m) {
         out["lengthening_speed"] = py::array_t<double>(kNumMuscles, e.lengthening_speed.data());
         return out;
     });
+
+    m.def("static_fixation", [](const Parameters& p, const std::array<double, 3>& q) {
+        const StaticFixation f = staticFixation(p, toVec3(q));
+        py::dict out;
+        out["activation"] = py::array_t<double>(kNumMuscles, f.activation.data());
+        out["force"] = py::array_t<double>(kNumMuscles, f.force.data());
+        out["residual"] = py::array_t<double>(3, &f.residual[0]);
+        out["cost"] = f.cost;
+        return out;
+    }, py::arg("parameters"), py::arg("q"));
 
     m.def("simulate", &simulate, py::arg("parameters"), py::arg("controller"), py::arg("duration"),
           py::arg("output_step"), py::arg("accuracy"), py::arg("integrator"), py::arg("initial_q"),

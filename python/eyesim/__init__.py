@@ -6,7 +6,14 @@ Coordinates: add_abd (+ adduction), sup_inf (+ elevation), inc_exc
 (+ excyclotorsion for this right eye). Muscles: LR, MR, SR, IR, SO, IO.
 """
 
-from .controllers import ConstantExcitation, Controller, FixationController
+from .controllers import (
+    CallbackController,
+    ConstantExcitation,
+    Controller,
+    FixationController,
+    GazePlan,
+    PrescribedExcitation,
+)
 from .model import (
     COORDINATE_NAMES,
     MUSCLE_NAMES,
@@ -22,10 +29,12 @@ from .model import (
 )
 from .results import Result
 from .simulation import SimulationError, simulate
+from .statics import Fixation, static_fixation
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "CallbackController", "Fixation", "GazePlan", "PrescribedExcitation", "static_fixation",
     "COORDINATE_NAMES", "MUSCLE_NAMES", "ActiveForceLength", "ConstantExcitation", "Controller",
     "Curve", "FixationController", "ForceVelocity", "Globe", "Model", "Muscle", "MuscleCurves",
     "PassiveForceLength", "Result", "SimulationError", "Tissue", "simulate",

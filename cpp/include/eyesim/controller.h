@@ -80,6 +80,38 @@ private:
     PDGains gains_;
 };
 
+/// A sequence of fixations: the desired gaze is the sum of sigmoid steps
+/// between successive targets (each at its onset, all at one velocity),
+/// tracked by the same PD law as FixationController.
+class GazePlan : public Controller {
+public:
+    struct Fixation {
+        double onset;       ///< s
+        double horizontal;  ///< rad (add_abd)
+        double vertical;    ///< rad (sup_inf)
+    };
+    GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains = PDGains());
+    void computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const override;
+    bool desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const override;
+
+private:
+    std::vector<SigmoidStep> horizontal_, vertical_;
+    PDGains gains_;
+};
+
+/// Excitations from a table, linearly interpolated in time (OpenSim's
+/// PiecewiseLinearFunction) and held constant outside it.
+class PrescribedExcitation : public Controller {
+public:
+    /// time strictly increasing; values row-major (time.size() x 6).
+    PrescribedExcitation(std::vector<double> time, std::vector<double> values);
+    void computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const override;
+    void at(double t, Excitations& out) const;
+
+private:
+    std::vector<double> time_, values_;
+};
+
 /// Excitations from the PD law tracking `desired` at state (q, qdot).
 void pdExcitations(const PDGains& g, const SimTK::Vec3& desired_q, const SimTK::Vec3& desired_u,
                    const SimTK::Vec3& q, const SimTK::Vec3& u, Excitations& out);

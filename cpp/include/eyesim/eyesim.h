@@ -8,4 +8,5 @@
 #include "eyesim/parameters.h"
 #include "eyesim/plant.h"
 #include "eyesim/simulation.h"
+#include "eyesim/statics.h"
 #include "eyesim/tissue.h"

@@ -1,0 +1,25 @@
+// A controller that calls a Python function from the integrator (slow path).
+#pragma once
+
+#include <memory>
+
+#include "bindings.h"
+#include "eyesim/controller.h"
+
+namespace eyesim_py {
+
+class CallbackController : public eyesim::Controller {
+public:
+    explicit CallbackController(py::function fn) : fn_(std::move(fn)) {}
+    /// Takes the GIL; a Python exception is kept and the run is stopped.
+    void computeExcitations(const SimTK::State& s, const eyesim::EyePlant& eye,
+                            eyesim::Excitations& out) const override;
+    /// Re-raises (with the GIL held) a Python exception the callback raised.
+    void rethrowPending() const;
+
+private:
+    py::function fn_;
+    mutable std::shared_ptr<py::error_already_set> pending_;
+};
+
+}  // namespace eyesim_py

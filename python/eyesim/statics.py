@@ -1,0 +1,43 @@
+"""Static fixation: the activations that hold a gaze."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _core
+from ._validation import finite_number
+from .model import MUSCLE_NAMES, Model
+
+
+@dataclass(frozen=True, eq=False)
+class Fixation:
+    """Activations (6,) in [0, 1] and tensions (6,) N that hold ``q`` (3,) rad
+    still; ``residual`` (3,) N m is the net generalized force left (round-off)."""
+
+    q: np.ndarray
+    activation: np.ndarray
+    force: np.ndarray
+    residual: np.ndarray
+
+    def table(self) -> str:
+        rows = [f"{'muscle':>6} {'activation':>10} {'force (N)':>10}"]
+        for i, m in enumerate(MUSCLE_NAMES):
+            rows.append(f"{m:>6} {self.activation[i]:10.5f} {self.force[i]:10.5f}")
+        return "\n".join(rows)
+
+
+def static_fixation(model: Model, horizontal_deg: float, vertical_deg: float, torsion_deg: float = 0.0) -> Fixation:
+    """The activations with the least sum of squares (0 <= a <= 1) for which the
+    isometric muscles and the tissue are in equilibrium at the gaze
+    (add_abd, sup_inf, inc_exc) = (horizontal_deg, vertical_deg, torsion_deg).
+    Raises ValueError when no such activations exist (the gaze cannot be held)."""
+    if not isinstance(model, Model):
+        raise TypeError(f"model must be an eyesim.Model, not {type(model).__name__}")
+    q = tuple(math.radians(finite_number(v, n, low=-90, high=90, low_open=True, high_open=True))
+              for v, n in ((horizontal_deg, "horizontal_deg"), (vertical_deg, "vertical_deg"),
+                           (torsion_deg, "torsion_deg")))
+    d = _core.static_fixation(model._parameters, q)
+    return Fixation(q=np.array(q), activation=d["activation"], force=d["force"], residual=d["residual"])
