@@ -92,7 +92,8 @@ SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller>
     for (long k = 1; k <= n; ++k) {
         const double t = k * o.output_step;
         try {
-            integ->stepTo(t);
+            // The first call only reports the start of the interval; step limits return early too.
+            while (integ->getTime() < t && !integ->isSimulationOver()) integ->stepTo(t);
         } catch (const std::exception& e) {
             r.failure = e.what();
             break;

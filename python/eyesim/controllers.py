@@ -3,6 +3,7 @@ every integrator stage (continuous, not sampled)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, Sequence
@@ -17,6 +18,10 @@ class Controller:
     """Base class; subclasses build the C++ controller once."""
 
     _core_controller: Any
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # dataclass controllers are rebuilt from their fields (the C++ object does not pickle)
+        return (type(self), tuple(getattr(self, f.name) for f in dataclasses.fields(self)))
 
     def desired(self, t: float) -> tuple[np.ndarray, np.ndarray] | None:
         """Desired (q, qdot) in rad and rad/s at time t, if the controller tracks one."""
@@ -150,6 +155,9 @@ class CallbackController(Controller):
     from the integrator at every stage. The slow path: it holds the GIL for
     every call (about a microsecond of C++ becomes tens of microseconds). An
     exception in ``fn`` stops the run and is re-raised by ``simulate``."""
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (CallbackController, (self.fn,))
 
     def __init__(self, fn: Any) -> None:
         if not callable(fn):

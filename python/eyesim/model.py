@@ -131,6 +131,10 @@ class Model:
                 raise ValueError(f"{m.name}.wrap_sphere must be one of {WRAP_SPHERES}, not {m.wrap_sphere!r}")
         object.__setattr__(self, "_parameters", _to_core(self))
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # the C++ parameters are rebuilt (and re-validated) on unpickling
+        return (Model, (self.globe, self.muscles, self.tissue, self.wrap_sphere_radius, self.wrap_arc))
+
     # -- construction --------------------------------------------------------
     @classmethod
     def upat(cls) -> "Model":

@@ -14,6 +14,10 @@ import numpy as np
 from .model import COORDINATE_NAMES, MUSCLE_NAMES
 
 _MUSCLE_FIELDS = ("activation", "excitation", "force", "fiber_length", "fiber_velocity", "path_length")
+OSIM_MUSCLES = ("r_Lateral_Rectus", "r_Medial_Rectus", "r_Superior_Rectus", "r_Inferior_Rectus",
+                "r_Superior_Oblique", "r_Inferior_Oblique")
+OSIM_JOINT = "Right_Eye_Joint"
+OSIM_COORDS = tuple(f"r_eye_{c}" for c in COORDINATE_NAMES)
 _COORD_FIELDS = ("q", "u", "tissue_torque", "desired_q", "desired_u")
 
 
@@ -27,13 +31,13 @@ class Result:
     time: np.ndarray
     q: np.ndarray
     u: np.ndarray
-    tissue_torque: np.ndarray
-    activation: np.ndarray
-    excitation: np.ndarray
-    force: np.ndarray
-    fiber_length: np.ndarray
-    fiber_velocity: np.ndarray
-    path_length: np.ndarray
+    tissue_torque: np.ndarray | None
+    activation: np.ndarray | None
+    excitation: np.ndarray | None
+    force: np.ndarray | None
+    fiber_length: np.ndarray | None
+    fiber_velocity: np.ndarray | None
+    path_length: np.ndarray | None
     desired_q: np.ndarray | None = None
     desired_u: np.ndarray | None = None
     stats: dict[str, Any] = field(default_factory=dict)
@@ -48,30 +52,111 @@ class Result:
     def muscle(self, name: str) -> dict[str, np.ndarray]:
         """All per-muscle series of one muscle."""
         i = _index(name, MUSCLE_NAMES, "muscle")
-        return {f: getattr(self, f)[:, i] for f in _MUSCLE_FIELDS}
+        return {f: getattr(self, f)[:, i] for f in _MUSCLE_FIELDS if getattr(self, f) is not None}
 
     def columns(self) -> dict[str, np.ndarray]:
         """Flat named columns (SI units in the names)."""
         cols: dict[str, np.ndarray] = {"time_s": self.time}
-        units = {"q": "rad", "u": "rad_s", "tissue_torque": "Nm", "desired_q": "rad", "desired_u": "rad_s"}
         for f in _COORD_FIELDS:
             a = getattr(self, f)
             if a is not None:
                 for k, c in enumerate(COORDINATE_NAMES):
-                    cols[f"{f}_{c}_{units[f]}"] = a[:, k]
-        munits = {"activation": "", "excitation": "", "force": "_N", "fiber_length": "_m",
-                  "fiber_velocity": "_m_s", "path_length": "_m"}
+                    cols[f"{f}_{c}_{_UNITS[f]}"] = a[:, k]
         for f in _MUSCLE_FIELDS:
-            for i, m in enumerate(MUSCLE_NAMES):
-                cols[f"{f}_{m}{munits[f]}"] = getattr(self, f)[:, i]
+            a = getattr(self, f)
+            if a is not None:
+                for i, m in enumerate(MUSCLE_NAMES):
+                    cols[f"{f}_{m}{_MUNITS[f]}"] = a[:, i]
         return cols
 
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame of :meth:`columns`, indexed by time (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError as exc:
+            raise ImportError("to_dataframe needs pandas: pip install 'upat-eyesim[pandas]'") from exc
+        cols = self.columns()
+        return pd.DataFrame(cols).set_index("time_s")
+
+    def saccade_metrics(self, coordinate: str = "add_abd", velocity_threshold_deg_s: float = 30.0) -> dict[str, float]:
+        """Amplitude (rad), peak velocity (rad/s), duration (s, speed above the
+        threshold), latency (s, from the desired saccade's onset if known, else
+        from t = 0, to the first sample above the threshold), overshoot (rad,
+        beyond the final value in the direction of motion) and final error
+        (rad, against the desired final value if known)."""
+        k = _index(coordinate, COORDINATE_NAMES, "coordinate")
+        q, u, t = self.q[:, k], self.u[:, k], self.time
+        thr = np.radians(velocity_threshold_deg_s)
+        fast = np.abs(u) > thr
+        amplitude = q[-1] - q[0]
+        metrics = {"amplitude": float(amplitude), "peak_velocity": float(np.abs(u).max()),
+                   "duration": 0.0, "latency": float("nan"), "overshoot": 0.0, "final_error": 0.0}
+        t0 = 0.0
+        if self.desired_u is not None:
+            moving = np.abs(self.desired_u[:, k]) > thr
+            if moving.any():
+                t0 = float(t[np.argmax(moving)])
+        if fast.any():
+            first = int(np.argmax(fast))
+            last = len(fast) - 1 - int(np.argmax(fast[::-1]))
+            metrics["duration"] = float(t[last] - t[first])
+            metrics["latency"] = float(t[first] - t0)
+        else:
+            metrics["latency"] = 0.0
+        sign = np.sign(amplitude) if amplitude != 0 else 1.0
+        metrics["overshoot"] = float(max(0.0, np.max(sign * (q - q[-1]))))
+        if self.desired_q is not None:
+            metrics["final_error"] = float(q[-1] - self.desired_q[-1, k])
+        return metrics
+
+    # -- files ---------------------------------------------------------------
+    def to_sto(self, states_path: str | os.PathLike[str], controls_path: str | os.PathLike[str] | None = None) -> None:
+        """OpenSim states (and controls) files, with OpenSim 4.6's column names."""
+        from .sto import write_sto
+
+        labels, cols = [], []
+        for k, c in enumerate(OSIM_COORDS):
+            labels += [f"/jointset/{OSIM_JOINT}/{c}/value", f"/jointset/{OSIM_JOINT}/{c}/speed"]
+            cols += [self.q[:, k], self.u[:, k]]
+        for i, m in enumerate(OSIM_MUSCLES):
+            labels.append(f"/forceset/{m}/activation")
+            cols.append(self.activation[:, i])
+        write_sto(states_path, "states", labels, self.time, np.column_stack(cols))
+        if controls_path is not None:
+            write_sto(controls_path, "controls", [f"/forceset/{m}" for m in OSIM_MUSCLES], self.time, self.excitation)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str], controls_path: str | os.PathLike[str] | None = None,
+             model: Any = None) -> "Result":
+        """Read a result saved as .npz or .csv, or an OpenSim states .sto file
+        (ours or OpenSim's own, e.g. from its Manager; and its controls file).
+        From .sto the muscle quantities are recomputed from the states when
+        ``model`` is given (else they are absent: None)."""
+        p = Path(path)
+        if not p.is_file():
+            raise FileNotFoundError(f"no such result file: {p}")
+        suffix = p.suffix.lower()
+        if suffix == ".npz":
+            with np.load(p, allow_pickle=False) as z:
+                return _from_columns({k: z[k] for k in z.files})
+        if suffix == ".csv":
+            with open(p) as fh:
+                names = fh.readline().strip().split(",")
+            data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
+            return _from_columns({n: data[:, j] for j, n in enumerate(names)})
+        if suffix in (".sto", ".mot"):
+            return _from_sto(p, controls_path, model)
+        raise ValueError(f"Result.load: unsupported file type {p.suffix!r}; use .npz, .csv or .sto")
+
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write .csv or .npz atomically (temporary file + rename)."""
+        """Write .csv, .npz or .sto (OpenSim states) atomically (temporary file + rename)."""
         p = Path(path)
         suffix = p.suffix.lower()
+        if suffix == ".sto":
+            self.to_sto(p)
+            return p
         if suffix not in (".csv", ".npz"):
-            raise ValueError(f"save: unsupported file type {p.suffix!r}; use .csv or .npz")
+            raise ValueError(f"save: unsupported file type {p.suffix!r}; use .csv, .npz or .sto")
         p.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=p.name, suffix=".tmp")
         try:
@@ -94,6 +179,65 @@ def _index(name: str, names: tuple[str, ...], what: str) -> int:
     if name not in names:
         raise ValueError(f"unknown {what} {name!r}; {what}s are {', '.join(names)}")
     return names.index(name)
+
+
+_UNITS = {"q": "rad", "u": "rad_s", "tissue_torque": "Nm", "desired_q": "rad", "desired_u": "rad_s"}
+_MUNITS = {"activation": "", "excitation": "", "force": "_N", "fiber_length": "_m",
+           "fiber_velocity": "_m_s", "path_length": "_m"}
+
+
+def _from_columns(cols: dict[str, np.ndarray]) -> Result:
+    if "time_s" not in cols:
+        raise ValueError("not an eyesim result: no time_s column")
+    fields: dict[str, Any] = {"time": np.asarray(cols["time_s"], dtype=float)}
+    for f in _COORD_FIELDS:
+        names = [f"{f}_{c}_{_UNITS[f]}" for c in COORDINATE_NAMES]
+        fields[f] = np.column_stack([cols[n] for n in names]) if all(n in cols for n in names) else None
+    for f in _MUSCLE_FIELDS:
+        names = [f"{f}_{m}{_MUNITS[f]}" for m in MUSCLE_NAMES]
+        fields[f] = np.column_stack([cols[n] for n in names]) if all(n in cols for n in names) else None
+    for f in ("q", "u"):
+        if fields[f] is None:
+            raise ValueError(f"not an eyesim result: the {f} columns are missing")
+    return Result(**fields)
+
+
+def _column(labels: list[str], *names: str) -> int:
+    for n in names:
+        for j, lab in enumerate(labels):
+            if lab == n or lab.endswith("/" + n) or lab.lstrip("/") == n.lstrip("/"):
+                return j
+    raise ValueError(f"column {names[0]!r} not found in the .sto file")
+
+
+def _from_sto(path: Path, controls_path: Any, model: Any) -> Result:
+    from .sto import read_sto
+
+    header, labels, data = read_sto(path)
+    deg = header.get("inDegrees", "no").lower() == "yes"
+    t = data[:, _column(labels, "time")]
+    q = np.column_stack([data[:, _column(labels, f"{OSIM_JOINT}/{c}/value", f"{c}/value", c)] for c in OSIM_COORDS])
+    u = np.column_stack([data[:, _column(labels, f"{OSIM_JOINT}/{c}/speed", f"{c}/speed", f"{c}_u")]
+                         for c in OSIM_COORDS])
+    if deg:
+        q, u = np.radians(q), np.radians(u)
+    a = np.column_stack([data[:, _column(labels, f"{m}/activation")] for m in OSIM_MUSCLES])
+    e = None
+    if controls_path is not None:
+        _, cl, cd = read_sto(controls_path)
+        ct = cd[:, _column(cl, "time")]
+        e = np.column_stack([np.interp(t, ct, cd[:, _column(cl, f"/forceset/{m}", m)]) for m in OSIM_MUSCLES])
+    derived: dict[str, Any] = {f: None for f in ("force", "fiber_length", "fiber_velocity", "path_length",
+                                                 "tissue_torque")}
+    if model is not None:
+        L = model.path_lengths(q)
+        v = model.lengthening_speeds(q, u)
+        tension = np.array([model.muscle_forces(qi, ui, np.clip(ai, 0, 1))["tension"] for qi, ui, ai in zip(q, u, a)])
+        slack = np.array([m.tendon_slack_length for m in model.muscles])
+        tis = model.tissue
+        derived.update(path_length=L, fiber_length=L - slack, fiber_velocity=v, force=tension,
+                       tissue_torque=-tis.linear_stiffness * q - tis.cubic_stiffness * q**3 - tis.damping * u)
+    return Result(time=t, q=q, u=u, activation=a, excitation=e, **derived)
 
 
 def from_core(d: dict[str, Any]) -> Result:

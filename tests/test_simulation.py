@@ -1,0 +1,211 @@
+"""Simulation API, controllers, static fixation and results files."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+import eyesim
+from conftest import MODELS
+
+
+@pytest.fixture(scope="module")
+def saccade():
+    return eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(-15, 0), duration_s=1.0)
+
+
+def test_outputs_at_exact_multiples(saccade):
+    np.testing.assert_array_equal(saccade.time, np.arange(1001) * 1e-3)
+    assert saccade.q.shape == (1001, 3) and saccade.force.shape == (1001, 6)
+    assert np.all(np.isfinite(saccade.q))
+    assert saccade.desired_q.shape == (1001, 3)
+
+
+def test_named_access(saccade):
+    np.testing.assert_array_equal(saccade.coordinate("add_abd"), saccade.q[:, 0])
+    assert set(saccade.muscle("LR")) >= {"activation", "force", "path_length"}
+    with pytest.raises(ValueError, match="unknown muscle"):
+        saccade.muscle("XR")
+
+
+def test_initial_activation_at_equilibrium():
+    """A constant excitation starts with a = u(0): no transient; OpenSim's
+    default a = 0 jerks the eye (the override reproduces that)."""
+    m = eyesim.Model.upat()
+    f = eyesim.static_fixation(m, 0, 0)
+    held = eyesim.simulate(m, eyesim.ConstantExcitation(tuple(f.activation)), duration_s=0.05)
+    assert np.abs(held.q).max() < 1e-9
+    jerk = eyesim.simulate(m, eyesim.ConstantExcitation(tuple(f.activation)), duration_s=0.05,
+                           initial_activation=(0.0,) * 6)
+    assert np.abs(jerk.activation[0]).max() == 0.0
+
+
+@pytest.mark.parametrize("integrator", ["rk-merson", "rk3", "rk-feldberg", "cpodes"])
+def test_integrators_agree(integrator, saccade):
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(-15, 0), integrator=integrator,
+                        accuracy=1e-7)
+    assert np.abs(r.q - saccade.q).max() < 2e-4
+
+
+def test_zero_target_stays_at_rest():
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(0, 0), duration_s=1.0)
+    assert np.all(np.isfinite(r.q))
+    assert np.abs(r.q).max() < 1e-3
+    assert np.abs(r.desired_q).max() == 0.0
+
+
+@pytest.mark.parametrize("gaze", [(10, 5, 0), (-20, -10, 0), (0, 25, 2), (15, -15, -3)])
+def test_static_fixation_holds_the_gaze(gaze):
+    m = eyesim.Model.upat()
+    f = eyesim.static_fixation(m, *gaze)
+    assert np.all((f.activation >= 0) & (f.activation <= 1))
+    assert np.abs(f.residual).max() < 1e-12
+    r = eyesim.simulate(m, eyesim.ConstantExcitation(tuple(f.activation)), duration_s=1.0,
+                        initial_q=f.q, initial_activation=f.activation)
+    assert np.abs(r.q - f.q).max() < 1e-7
+    # the least-squares optimum: no feasible direction lowers the cost
+    ev = m.muscle_forces(f.q, (0, 0, 0), f.activation)
+    tis = -m.tissue.linear_stiffness * f.q - m.tissue.cubic_stiffness * f.q**3
+    np.testing.assert_allclose(ev["generalized_force"].sum(axis=0) + tis, 0, atol=1e-12)
+
+
+def test_static_fixation_refuses_unholdable_gaze():
+    with pytest.raises(ValueError, match="cannot be held"):
+        eyesim.static_fixation(eyesim.Model.upat().with_muscle("LR", max_isometric_force=0.05), -30, 0)
+
+
+def test_gaze_plan_follows_figure_5():
+    plan = eyesim.GazePlan([(0.5, -15, 0), (1.5, 15, 0), (2.5, 0, 15), (3.5, 0, -15)])
+    r = eyesim.simulate(eyesim.Model.upat(), plan, duration_s=4.0)
+    for t, target in [(1.4, (-15, 0)), (2.4, (15, 0)), (3.4, (0, 15)), (3.99, (0, -15))]:
+        k = int(round(t / 1e-3))
+        np.testing.assert_allclose(np.degrees(r.q[k, :2]), target, atol=0.5)
+    with pytest.raises(ValueError, match="increase"):
+        eyesim.GazePlan([(1.0, 5, 0), (0.5, 0, 0)])
+
+
+def test_prescribed_excitation_interpolates_and_holds():
+    p = eyesim.PrescribedExcitation([0.0, 1.0], [[0.0] * 6, [0.6] * 6])
+    np.testing.assert_allclose(p(0.25), 0.15)
+    np.testing.assert_allclose(p(-1.0), 0.0)
+    np.testing.assert_allclose(p(5.0), 0.6)
+    with pytest.raises(ValueError, match="increasing"):
+        eyesim.PrescribedExcitation([0.0, 0.0], np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="shape"):
+        eyesim.PrescribedExcitation([0.0, 1.0], np.zeros((2, 5)))
+    with pytest.raises(ValueError, match="finite"):
+        eyesim.PrescribedExcitation([0.0, 1.0], [[np.nan] * 6, [0] * 6])
+
+
+def test_callback_controller_matches_the_builtin_one(saccade):
+    """A Python PD controller through CallbackController equals the C++ one."""
+    c = eyesim.FixationController(-15, 0)
+
+    def fn(t, q, u):
+        dq, du = c.desired(t)
+        e = 50 * (dq - q[:3]) * [1, 1, 2] + (du - u) * [1.5, 1.5, 0.5]
+        x = np.zeros(6)
+        x[0 if e[0] < 0 else 1] = abs(e[0])
+        x[2 if e[1] > 0 else 3] = abs(e[1])
+        x[4 if e[2] < 0 else 5] = abs(e[2])
+        return x
+
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.CallbackController(fn))
+    assert np.abs(r.q - saccade.q).max() < 1e-9
+
+
+def test_callback_exceptions_propagate():
+    def boom(t, q, u):
+        if t > 0.01:
+            raise KeyError("boom")
+        return np.zeros(6)
+
+    with pytest.raises(KeyError, match="boom"):
+        eyesim.simulate(eyesim.Model.upat(), eyesim.CallbackController(boom), duration_s=0.1)
+    with pytest.raises(ValueError, match="6 excitations"):
+        eyesim.simulate(eyesim.Model.upat(), eyesim.CallbackController(lambda t, q, u: [1, 2]), duration_s=0.1)
+
+
+@pytest.mark.parametrize("kwargs,exc,match", [
+    ({"duration_s": -1}, ValueError, "duration_s"),
+    ({"duration_s": float("nan")}, ValueError, "duration_s"),
+    ({"output_step_s": 0}, ValueError, "output_step_s"),
+    ({"output_step_s": 2.0}, ValueError, "output_step_s"),
+    ({"accuracy": 1.5}, ValueError, "accuracy"),
+    ({"integrator": "euler"}, ValueError, "integrator"),
+    ({"initial_q": (0, 0)}, ValueError, "initial_q"),
+    ({"initial_q": (np.inf, 0, 0)}, ValueError, "initial_q"),
+    ({"initial_activation": (2,) * 6}, ValueError, "initial_activation"),
+    ({"duration_s": "1"}, TypeError, "duration_s"),
+])
+def test_bad_simulation_input(kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(-15, 0), **kwargs)
+
+
+def test_bad_controller_input():
+    with pytest.raises(ValueError, match="velocity_deg_s"):
+        eyesim.FixationController(-15, 0, velocity_deg_s=0)
+    with pytest.raises(ValueError, match="horizontal_deg"):
+        eyesim.FixationController(float("nan"), 0)
+    with pytest.raises(ValueError, match="kp_horizontal"):
+        eyesim.FixationController(10, 0, kp_horizontal=-1)
+    with pytest.raises(TypeError):
+        eyesim.simulate(eyesim.Model.upat(), "not a controller")
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".csv"])
+def test_save_and_load_round_trip(tmp_path, saccade, suffix):
+    p = saccade.save(tmp_path / f"run{suffix}")
+    back = eyesim.Result.load(p)
+    np.testing.assert_allclose(back.q, saccade.q, atol=1e-9)
+    np.testing.assert_allclose(back.force, saccade.force, atol=1e-9)
+    assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_sto_files_open_in_opensim(tmp_path, osim, saccade):
+    saccade.to_sto(tmp_path / "states.sto", tmp_path / "controls.sto")
+    table = osim.TimeSeriesTable(str(tmp_path / "states.sto"))
+    assert table.getNumRows() == 1001
+    assert "/jointset/Right_Eye_Joint/r_eye_add_abd/value" in table.getColumnLabels()
+    assert osim.Storage(str(tmp_path / "controls.sto")).getSize() == 1001
+    back = eyesim.Result.load(tmp_path / "states.sto", tmp_path / "controls.sto", model=eyesim.Model.upat())
+    np.testing.assert_allclose(back.q, saccade.q, atol=1e-10)
+    np.testing.assert_allclose(back.force, saccade.force, atol=1e-9)
+    np.testing.assert_allclose(back.excitation, saccade.excitation, atol=1e-10)
+
+
+def test_load_opensims_own_states_file():
+    r = eyesim.Result.load(MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto",
+                           MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4_Controls_v4.sto")
+    assert r.q.shape == (759, 3)
+    np.testing.assert_allclose(np.degrees(r.q[-1, :2]), (15, -15), atol=0.2)  # the authors' 15 / -15 deg run
+    with pytest.raises(FileNotFoundError):
+        eyesim.Result.load(MODELS / "missing.sto")
+
+
+def test_saccade_metrics(saccade):
+    m = saccade.saccade_metrics()
+    assert m["amplitude"] == pytest.approx(np.radians(-15), abs=0.01)
+    assert np.degrees(m["peak_velocity"]) == pytest.approx(170, abs=10)
+    assert 0.05 < m["duration"] < 0.3
+    assert m["overshoot"] >= 0
+    assert abs(m["final_error"]) < np.radians(0.5)
+
+
+def test_results_and_models_pickle(saccade):
+    m = pickle.loads(pickle.dumps(eyesim.Model.upat().with_muscle("LR", max_isometric_force=0.5)))
+    assert m.muscle("LR").max_isometric_force == 0.5
+    np.testing.assert_array_equal(m.path_lengths(np.zeros(3)), eyesim.Model.upat().path_lengths(np.zeros(3)))
+    r = pickle.loads(pickle.dumps(saccade))
+    np.testing.assert_array_equal(r.q, saccade.q)
+
+
+def test_controllers_pickle():
+    for c in [eyesim.FixationController(-15, 3, kd_torsion=0.7), eyesim.ConstantExcitation((0.1,) * 6),
+              eyesim.GazePlan([(0.1, 5, 0)]), eyesim.PrescribedExcitation([0, 1], np.ones((2, 6)))]:
+        back = pickle.loads(pickle.dumps(c))
+        assert type(back) is type(c)
+        np.testing.assert_array_equal(back.desired(0.3) or (0,), c.desired(0.3) or (0,))
