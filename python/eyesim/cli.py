@@ -1,4 +1,4 @@
-"""Command line: ``eyesim saccade``, ``eyesim kinematics``, ``eyesim table``."""
+"""Command line: ``eyesim saccade | plan | fixation | kinematics | figures | table``."""
 
 from __future__ import annotations
 
@@ -8,21 +8,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .controllers import FixationController
+from .controllers import FixationController, GazePlan
 from .model import Model
 from .simulation import SimulationError, simulate
+from .statics import static_fixation
 
 
 def _model(args: argparse.Namespace) -> Model:
+    changes = {k: v for k, v in (("cubic_stiffness", getattr(args, "cubic_stiffness", None)),
+                                 ("damping", getattr(args, "damping", None))) if v is not None}
     m = Model.upat()
-    if args.cubic_stiffness is not None or args.damping is not None:
-        changes = {}
-        if args.cubic_stiffness is not None:
-            changes["cubic_stiffness"] = args.cubic_stiffness
-        if args.damping is not None:
-            changes["damping"] = args.damping
-        m = m.with_tissue(**changes)
-    return m
+    return m.with_tissue(**changes) if changes else m
 
 
 def cmd_saccade(args: argparse.Namespace) -> int:
@@ -42,6 +38,83 @@ def cmd_saccade(args: argparse.Namespace) -> int:
     print(f"final gaze (deg): " + ", ".join(f"{v:.3f}" for v in np.degrees(r.q[-1])))
     print(f"peak horizontal velocity: {peak:.1f} deg/s; integrator steps: {r.stats['steps']}")
     print(f"wrote {out / 'saccade.csv'} and {png}")
+    return 0
+
+
+def load_plan(path: str | Path) -> tuple[GazePlan, float]:
+    """A gaze plan from TOML: ``velocity_deg_s``, ``duration_s`` and
+    ``[[fixation]]`` tables with ``onset_s``, ``horizontal_deg``, ``vertical_deg``."""
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib  # type: ignore[no-redef]
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"no such plan file: {p}")
+    try:
+        data = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{p}: not valid TOML: {exc}") from exc
+    rows = data.get("fixation")
+    if not isinstance(rows, list) or not rows:
+        raise ValueError(f"{p}: needs [[fixation]] tables with onset_s, horizontal_deg, vertical_deg")
+    fix = []
+    for j, r in enumerate(rows):
+        missing = {"onset_s", "horizontal_deg", "vertical_deg"} - set(r)
+        if missing:
+            raise ValueError(f"{p}: fixation {j} lacks {', '.join(sorted(missing))}")
+        fix.append((r["onset_s"], r["horizontal_deg"], r["vertical_deg"]))
+    plan = GazePlan(tuple(fix), velocity_deg_s=data.get("velocity_deg_s", 600.0))
+    duration = data.get("duration_s", fix[-1][0] + 1.0)
+    return plan, duration
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from .plotting import plot_saccade
+
+    plan, duration = load_plan(args.file)
+    r = simulate(_model(args), plan, duration_s=duration)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    r.save(out / "plan.csv")
+    r.to_sto(out / "plan_states.sto", out / "plan_controls.sto")
+    plot_saccade(r, out / "plan.png", title=f"gaze plan {Path(args.file).name}")
+    print(f"wrote {out / 'plan.csv'}, {out / 'plan_states.sto'} and {out / 'plan.png'}")
+    return 0
+
+
+def cmd_fixation(args: argparse.Namespace) -> int:
+    f = static_fixation(_model(args), args.horizontal_deg, args.vertical_deg, args.torsion_deg)
+    print(f"static fixation at ({args.horizontal_deg}, {args.vertical_deg}, {args.torsion_deg}) deg")
+    print(f.table())
+    return 0
+
+
+def cmd_figures(args: argparse.Namespace) -> int:
+    from .plotting import plot_model, plot_saccade
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    base = Model.upat()
+    ctrl = FixationController(-15, 0, velocity_deg_s=600)
+    jobs = [
+        ("fig3a", base, ctrl, 1.0, "Fig. 3a: -15 deg, 600 deg/s, kd = 0.002 N m s/rad"),
+        ("fig3b", base.with_tissue(damping=0.0), ctrl, 1.0, "Fig. 3b: -15 deg, 600 deg/s, kd = 0"),
+        ("fig5", base, GazePlan(((0.5, -15, 0), (1.5, 15, 0), (2.5, 0, 15), (3.5, 0, -15))), 4.0,
+         "Fig. 5: abduction/adduction (0-2 s), supraduction/infraduction (2-4 s)"),
+    ]
+    for n, (name, model, c, duration, title) in enumerate(jobs, 1):
+        print(f"[{n}/{len(jobs) + 1}] {name}: simulating {duration:g} s ...", flush=True)
+        r = simulate(model, c, duration_s=duration)
+        r.save(out / f"{name}.csv")
+        plot_saccade(r, out / f"{name}.png", title=title)
+        if name == "fig3a":
+            k = int(np.argmax(np.abs(r.u[:, 0])))
+            state = (r.q[k], r.activation[k])
+    print(f"[{len(jobs) + 1}/{len(jobs) + 1}] fig2: drawing the model during the saccade", flush=True)
+    plot_model(base, state[0], state[1], out / "fig2.png",
+               title="fixation target -15 deg, at peak velocity (blue low, red high activation)")
+    print(f"wrote {', '.join(str(out / (j[0] + '.png')) for j in jobs)} and {out / 'fig2.png'}")
     return 0
 
 
@@ -105,6 +178,25 @@ def main(argv: list[str] | None = None) -> int:
     k.add_argument("--wrap-arc", choices=["geodesic", "opensim_chords"], default="geodesic")
     k.add_argument("--out", default="out/kinematics.csv")
     k.set_defaults(func=cmd_kinematics)
+
+    pl = sub.add_parser("plan", help="simulate a gaze plan from a TOML file")
+    pl.add_argument("file")
+    pl.add_argument("--out", default="out/plan")
+    pl.add_argument("--cubic-stiffness", type=float, default=None)
+    pl.add_argument("--damping", type=float, default=None)
+    pl.set_defaults(func=cmd_plan)
+
+    fx = sub.add_parser("fixation", help="activations that hold a gaze (least sum of squares)")
+    fx.add_argument("--horizontal-deg", type=float, required=True)
+    fx.add_argument("--vertical-deg", type=float, required=True)
+    fx.add_argument("--torsion-deg", type=float, default=0.0)
+    fx.add_argument("--cubic-stiffness", type=float, default=None)
+    fx.add_argument("--damping", type=float, default=None)
+    fx.set_defaults(func=cmd_fixation)
+
+    fg = sub.add_parser("figures", help="the paper's Figs. 2, 3a, 3b and 5 as PNGs")
+    fg.add_argument("--out", default="out/figures")
+    fg.set_defaults(func=cmd_figures)
 
     t = sub.add_parser("table", help="primary-position lengths, moment arms and passive forces (Markdown)")
     t.set_defaults(func=cmd_table)

@@ -49,3 +49,60 @@ def plot_saccade(result: Result, path: str | Path | None = None, title: str | No
         fig.savefig(path, dpi=110)
         plt.close(fig)
     return fig
+
+
+def plot_model(model: Any, q: Any = (0.0, 0.0, 0.0), activation: Any = None, path: str | Path | None = None,
+               title: str | None = None) -> Any:
+    """A 3-D drawing of the plant like the paper's Fig. 2: the globe, the wrap
+    spheres and the six muscle paths (origin -> pulley -> tangent -> arc ->
+    insertion), coloured by activation (blue low, red high)."""
+    plt = _pyplot()
+    import matplotlib
+
+    q = np.asarray(q, dtype=float)
+    a = np.zeros(6) if activation is None else np.asarray(activation, dtype=float)
+    fig = plt.figure(figsize=(7, 6.5), constrained_layout=True)
+    ax = fig.add_subplot(projection="3d")
+    r = model.globe.radius * 1e3
+    uu, vv = np.meshgrid(np.linspace(0, 2 * np.pi, 36), np.linspace(0, np.pi, 18))
+    ax.plot_wireframe(r * np.cos(uu) * np.sin(vv), r * np.sin(uu) * np.sin(vv), r * np.cos(vv),
+                      color="0.75", lw=0.4)
+    # line of sight
+    R = _rotation(q)
+    sight = R @ np.array([1.0, 0, 0]) * r * 1.8
+    ax.plot([0, sight[0]], [0, sight[2]], [0, sight[1]], color="k", lw=2)
+    cmap = matplotlib.colormaps["coolwarm"]
+    for i, m in enumerate(MUSCLE_NAMES):
+        g = model.path(m, q)
+        pts = [np.array(g["origin"]), np.array(g["pulley"])]
+        if g["wrapping"]:
+            t1, t2 = np.array(g["tangent_pulley_side"]), np.array(g["tangent_insertion_side"])
+            ang = g["arc_angle"]
+            s = np.linspace(0, 1, 24)
+            arc = [(np.sin((1 - x) * ang) * t1 + np.sin(x * ang) * t2) / np.sin(ang) for x in s] if ang > 1e-9 else [t1]
+            pts += arc
+        pts.append(np.array(g["insertion"]))
+        p = np.array(pts) * 1e3
+        color = cmap(float(np.clip(a[i], 0, 1)))
+        ax.plot(p[:, 0], p[:, 2], p[:, 1], color=color, lw=3, label=f"{m} (a = {a[i]:.2f})")
+        ax.scatter(*p[[0, 1, -1]][:, [0, 2, 1]].T, color=color, s=12)
+    ax.set_xlabel("x anterior (mm)")
+    ax.set_ylabel("z lateral (mm)")
+    ax.set_zlabel("y superior (mm)")
+    ax.set_box_aspect((1, 1, 1))
+    lim = 35
+    ax.set(xlim=(-lim, lim), ylim=(-lim, lim), zlim=(-lim, lim))
+    ax.view_init(elev=20, azim=-60)
+    ax.legend(fontsize=8, loc="upper left")
+    if title:
+        ax.set_title(title)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return fig
+
+
+def _rotation(q: np.ndarray) -> np.ndarray:
+    from . import _core
+
+    return np.asarray(_core.globe_rotation(tuple(float(x) for x in q)))

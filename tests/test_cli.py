@@ -1,0 +1,68 @@
+"""The command line and its pictures (each PNG opened and checked non-trivial)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from eyesim.cli import main
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def assert_picture(path: Path) -> None:
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(path)
+    assert img.ndim == 3 and img.shape[0] > 300 and img.shape[1] > 300
+    rgb = img[..., :3]
+    # not blank: many distinct colours, and a fair share of non-white pixels
+    assert len(np.unique((rgb * 255).astype(np.uint8).reshape(-1, 3), axis=0)) > 50
+    assert np.mean(rgb.sum(axis=2) < 2.9) > 0.02
+
+
+def test_saccade_writes_results_and_plot(tmp_path, capsys):
+    assert main(["saccade", "--horizontal-deg", "-15", "--vertical-deg", "0", "--velocity-deg-s", "600",
+                 "--out", str(tmp_path)]) == 0
+    assert "peak horizontal velocity" in capsys.readouterr().out
+    data = np.loadtxt(tmp_path / "saccade.csv", delimiter=",", skiprows=1)
+    assert data.shape[0] == 1001
+    assert_picture(tmp_path / "saccade.png")
+
+
+def test_plan_from_toml(tmp_path):
+    assert main(["plan", str(EXAMPLES / "figure5_plan.toml"), "--out", str(tmp_path)]) == 0
+    assert_picture(tmp_path / "plan.png")
+    assert (tmp_path / "plan_states.sto").exists()
+
+
+def test_plan_errors(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("velocity_deg_s = 600\n")
+    assert main(["plan", str(bad)]) == 2
+    assert "fixation" in capsys.readouterr().err
+    assert main(["plan", str(tmp_path / "missing.toml")]) == 2
+
+
+def test_fixation_table(capsys):
+    assert main(["fixation", "--horizontal-deg", "10", "--vertical-deg", "5"]) == 0
+    out = capsys.readouterr().out
+    assert all(m in out for m in ("LR", "MR", "SR", "IR", "SO", "IO"))
+    assert main(["fixation", "--horizontal-deg", "95", "--vertical-deg", "0"]) == 2
+
+
+def test_kinematics_grid(tmp_path):
+    out = tmp_path / "k.csv"
+    assert main(["kinematics", "--range-deg", "20", "--step-deg", "10", "--out", str(out)]) == 0
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert data.shape == (25, 3 + 6 + 18)
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3a", "fig3b", "fig5"])
+def test_figures(tmp_path_factory, name):
+    out = tmp_path_factory.getbasetemp() / "figures"
+    if not (out / "fig2.png").exists():
+        assert main(["figures", "--out", str(out)]) == 0
+    assert_picture(out / f"{name}.png")
