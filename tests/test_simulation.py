@@ -209,3 +209,17 @@ def test_controllers_pickle():
         back = pickle.loads(pickle.dumps(c))
         assert type(back) is type(c)
         np.testing.assert_array_equal(back.desired(0.3) or (0,), c.desired(0.3) or (0,))
+
+
+def test_interrupted_save_leaves_nothing(tmp_path, saccade, monkeypatch):
+    target = tmp_path / "run.csv"
+    target.write_text("previous complete file\n")
+
+    def fail(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(np, "savetxt", fail)
+    with pytest.raises(KeyboardInterrupt):
+        saccade.save(target)
+    assert target.read_text() == "previous complete file\n"
+    assert list(tmp_path.iterdir()) == [target]

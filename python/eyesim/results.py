@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import csv
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ._atomic import atomic_write
 from .model import COORDINATE_NAMES, MUSCLE_NAMES
 
 _MUSCLE_FIELDS = ("activation", "excitation", "force", "fiber_length", "fiber_velocity", "path_length")
@@ -157,21 +156,13 @@ class Result:
             return p
         if suffix not in (".csv", ".npz"):
             raise ValueError(f"save: unsupported file type {p.suffix!r}; use .csv, .npz or .sto")
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=p.name, suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                cols = self.columns()
-                if suffix == ".npz":
-                    np.savez(fh, **cols)
-                else:
-                    fh.write((",".join(cols) + "\n").encode())
-                    np.savetxt(fh, np.column_stack(list(cols.values())), delimiter=",", fmt="%.10g")
-            os.replace(tmp, p)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        cols = self.columns()
+        with atomic_write(p, "wb") as fh:
+            if suffix == ".npz":
+                np.savez(fh, **cols)
+            else:
+                fh.write((",".join(cols) + "\n").encode())
+                np.savetxt(fh, np.column_stack(list(cols.values())), delimiter=",", fmt="%.10g")
         return p
 
 

@@ -4,11 +4,12 @@ with ``TimeSeriesTable`` and ``Storage``."""
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+
+from ._atomic import atomic_write
 
 MAX_BYTES = 512 * 1024 * 1024
 
@@ -20,19 +21,11 @@ def write_sto(path: str | os.PathLike[str], name: str, labels: Sequence[str], ti
     data = np.asarray(data, dtype=float)
     if data.shape != (len(time), len(labels)):
         raise ValueError(f"data must have shape ({len(time)}, {len(labels)}), got {data.shape}")
-    p.parent.mkdir(parents=True, exist_ok=True)
     header = (f"{name}\nversion=1\nnRows={len(time)}\nnColumns={len(labels) + 1}\n"
               f"inDegrees={'yes' if in_degrees else 'no'}\nendheader\n" + "\t".join(["time", *labels]) + "\n")
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=p.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(header)
-            np.savetxt(fh, np.column_stack([time, data]), delimiter="\t", fmt="%.12g")
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_write(p) as fh:
+        fh.write(header)
+        np.savetxt(fh, np.column_stack([time, data]), delimiter="\t", fmt="%.12g")
     return p
 
 
