@@ -223,3 +223,10 @@ def test_interrupted_save_leaves_nothing(tmp_path, saccade, monkeypatch):
         saccade.save(target)
     assert target.read_text() == "previous complete file\n"
     assert list(tmp_path.iterdir()) == [target]
+
+
+def test_to_dataframe(saccade):
+    df = saccade.to_dataframe()
+    assert df.shape[0] == 1001
+    np.testing.assert_array_equal(df["q_add_abd_rad"].to_numpy(), saccade.q[:, 0])
+    np.testing.assert_array_equal(df["force_LR_N"].to_numpy(), saccade.force[:, 0])
