@@ -112,3 +112,31 @@ def run_zero_order_hold(osim, model, controller, duration, hold, accuracy=1e-8, 
         for i in range(6):
             consts[i].setValue(float(e[i]))
     return np.array(times), np.array(qs)
+
+
+def loadable_v4_xml() -> str:
+    """v4 as OpenSim 4.6 without the authors' plugin can load it: the
+    FixationController removed and the relative socket paths made absolute."""
+    xml = (MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4.osim").read_text()
+    xml = _strip(xml, "FixationController")
+    for rel, absolute in (("../../../ground", "/ground"), ("../../../r_eye", "/bodyset/r_eye"),
+                          ("../../ground", "/ground"), ("../ground", "/ground"), ("../r_eye", "/bodyset/r_eye"),
+                          ("../l_eye", "/bodyset/l_eye")):
+        xml = xml.replace(f">{rel}<", f">{absolute}<")
+    return xml
+
+
+def opensim_model_from_xml(osim, xml: str):
+    with tempfile.NamedTemporaryFile("w", suffix=".osim", delete=False) as fh:
+        fh.write(xml)
+    try:
+        return osim.Model(fh.name)
+    finally:
+        Path(fh.name).unlink()
+
+
+def opensim_model(osim, version: str):
+    """A released model as OpenSim 4.6 loads it (v4 made loadable)."""
+    if version == "v4":
+        return opensim_model_from_xml(osim, loadable_v4_xml())
+    return osim.Model(str(MODELS / f"UPAT_Eye_Model_Passive_Pulleys_{version}.osim"))

@@ -71,7 +71,7 @@ def test_work_energy_balance(model):
     integrated along a simulated saccade (trapezoid rule on a fine output)."""
     r = eyesim.simulate(model, eyesim.FixationController(-15, 8, onset_s=0.05), duration_s=0.3,
                         output_step_s=2e-5, accuracy=1e-9)
-    I = model.globe.inertia
+    I = model.globe.moment_of_inertia
     c0, s0 = np.cos(r.q[:, 0]), np.sin(r.q[:, 0])
     c1, s1 = np.cos(r.q[:, 1]), np.sin(r.q[:, 1])
     w = (np.outer(r.u[:, 0], [0, 1, 0]) + r.u[:, 1:2] * np.column_stack([s0, 0 * s0, c0])

@@ -18,7 +18,7 @@ def test_paper_values(model):
     assert so.insertion == (-0.0044, 0.011, 0.0029)
     assert so.wrap_sphere == "obliques" and lr.wrap_sphere == "recti"
     assert model.tissue.cubic_stiffness == 34.53e-3
-    assert model.globe.inertia == pytest.approx(0.4 * 0.0075 * 0.012**2)
+    assert model.globe.moment_of_inertia == pytest.approx(0.4 * 0.0075 * 0.012**2)
 
 
 def test_frozen_and_copies(model):

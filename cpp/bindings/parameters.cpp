@@ -66,7 +66,8 @@ void bindParameters(py::module_& m) {
     py::class_<GlobeParameters>(m, "GlobeParameters")
         .def(py::init<>())
         .def_readwrite("radius", &GlobeParameters::radius)
-        .def_readwrite("mass", &GlobeParameters::mass);
+        .def_readwrite("mass", &GlobeParameters::mass)
+        .def_readwrite("inertia", &GlobeParameters::inertia);
 
     py::class_<TissueParameters>(m, "TissueParameters")
         .def(py::init<>())

@@ -77,6 +77,7 @@ bool finite3(const SimTK::Vec3& v) {
 void validate(const Parameters& p) {
     check(std::isfinite(p.globe.radius) && p.globe.radius > 0, "globe.radius", p.globe.radius, "> 0");
     check(std::isfinite(p.globe.mass) && p.globe.mass > 0, "globe.mass", p.globe.mass, "> 0");
+    check(std::isfinite(p.globe.inertia) && p.globe.inertia >= 0, "globe.inertia", p.globe.inertia, ">= 0 (0: solid sphere)");
     for (const WrapSphere& s : p.wrap_spheres)
         check(std::isfinite(s.radius) && s.radius > 0, "wrap sphere " + s.name + " radius", s.radius, "> 0");
     const TissueParameters& t = p.tissue;

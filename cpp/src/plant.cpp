@@ -186,7 +186,7 @@ EyePlant::EyePlant(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces
     d.parent = parent.getMobilizedBodyIndex();
     d.X_PE = X_parent_eye;
     const double m = parameters.globe.mass, r = parameters.globe.radius;
-    Body::Rigid body(MassProperties(m, Vec3(0), UnitInertia::sphere(r)));  // 2/5 m r^2
+    Body::Rigid body(MassProperties(m, Vec3(0), UnitInertia(parameters.globe.momentOfInertia() / m)));
     body.addDecoration(Transform(), DecorativeSphere(r).setColor(White).setOpacity(0.5));
     const Rotation P = axisPermutation();
     d.globe = MobilizedBody::Gimbal(matter.updMobilizedBody(d.parent), X_parent_eye * Transform(P, Vec3(0)), body,

@@ -27,6 +27,8 @@ from .model import (
     PassiveForceLength,
     Tissue,
 )
+from .errors import ModelError
+from .osim import load_osim
 from .results import Result
 from .simulation import SimulationError, simulate
 from .statics import Fixation, static_fixation
@@ -34,7 +36,7 @@ from .statics import Fixation, static_fixation
 __version__ = "0.1.0"
 
 __all__ = [
-    "CallbackController", "Fixation", "GazePlan", "PrescribedExcitation", "static_fixation",
+    "CallbackController", "Fixation", "ModelError", "load_osim", "GazePlan", "PrescribedExcitation", "static_fixation",
     "COORDINATE_NAMES", "MUSCLE_NAMES", "ActiveForceLength", "ConstantExcitation", "Controller",
     "Curve", "FixationController", "ForceVelocity", "Globe", "Model", "Muscle", "MuscleCurves",
     "PassiveForceLength", "Result", "SimulationError", "Tissue", "simulate",

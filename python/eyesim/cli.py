@@ -1,4 +1,4 @@
-"""Command line: ``eyesim saccade | plan | fixation | kinematics | figures | table``."""
+"""Command line: ``eyesim saccade | plan | fixation | kinematics | figures | convert | table``."""
 
 from __future__ import annotations
 
@@ -118,6 +118,23 @@ def cmd_figures(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_convert(args: argparse.Namespace) -> int:
+    """.osim -> .json model description, or .json -> .osim (by the file endings)."""
+    from .osim import load_osim, to_osim
+
+    src, dst = Path(args.source), Path(args.destination)
+    if src.suffix.lower() == ".osim" and dst.suffix.lower() == ".json":
+        model, ctrl = load_osim(src)
+        model.save(dst)
+        print(f"wrote {dst}" + (f" (the file's controller: {ctrl})" if ctrl else ""))
+    elif src.suffix.lower() == ".json" and dst.suffix.lower() == ".osim":
+        to_osim(Model.load(src), dst, name=dst.stem)
+        print(f"wrote {dst}")
+    else:
+        raise ValueError("convert goes from .osim to .json or from .json to .osim")
+    return 0
+
+
 def cmd_kinematics(args: argparse.Namespace) -> int:
     model = Model.upat().with_wrap_arc(args.wrap_arc)
     h = np.radians(np.arange(-args.range_deg, args.range_deg + 1e-9, args.step_deg))
@@ -197,6 +214,11 @@ def main(argv: list[str] | None = None) -> int:
     fg = sub.add_parser("figures", help="the paper's Figs. 2, 3a, 3b and 5 as PNGs")
     fg.add_argument("--out", default="out/figures")
     fg.set_defaults(func=cmd_figures)
+
+    cv = sub.add_parser("convert", help="convert an OpenSim .osim model to an eyesim .json description, or back")
+    cv.add_argument("source")
+    cv.add_argument("destination")
+    cv.set_defaults(func=cmd_convert)
 
     t = sub.add_parser("table", help="primary-position lengths, moment arms and passive forces (Markdown)")
     t.set_defaults(func=cmd_table)

@@ -84,11 +84,14 @@ class Muscle:
 class Globe:
     radius: float = 0.012  # m
     mass: float = 0.0075  # kg
+    inertia: float = 0.0  # kg m^2 about any axis; 0: a solid sphere, 2/5 m r^2
 
     @property
-    def inertia(self) -> float:
-        """Moment of inertia of the solid sphere, 2/5 m r^2 (kg m^2)."""
-        return 0.4 * self.mass * self.radius**2
+    def moment_of_inertia(self) -> float:
+        """The inertia in use (kg m^2): ``inertia``, or 2/5 m r^2 when it is 0.
+        An imported model whose other eye is slaved to this one carries both
+        globes' inertias."""
+        return self.inertia if self.inertia > 0 else 0.4 * self.mass * self.radius**2
 
 
 @dataclass(frozen=True)
@@ -237,6 +240,58 @@ class Model:
             raise ValueError("path() takes a single gaze q of shape (3,)")
         return _core.path(self._parameters, self.muscle_index(muscle), tuple(flat[0]))
 
+    # -- files -------------------------------------------------------------------
+    @classmethod
+    def from_osim(cls, path: Any) -> "Model":
+        """Read an OpenSim 3.x/4.x model file of this eye (see :func:`eyesim.load_osim`)."""
+        from .osim import load_osim
+
+        return load_osim(path)[0]
+
+    def save(self, path: Any) -> Any:
+        """Write the model description as readable JSON (``Model.load`` reads it back)."""
+        import json
+
+        from ._atomic import atomic_write
+
+        data = {"format": "eyesim-model", "version": 1, **_plain(self)}
+        with atomic_write(path) as fh:
+            json.dump(data, fh, indent=2)
+            fh.write("\n")
+        return path
+
+    @classmethod
+    def load(cls, path: Any) -> "Model":
+        """Read a model description written by :meth:`save` (or ``eyesim convert``)."""
+        import json
+        from pathlib import Path
+
+        from .errors import ModelError
+
+        p = Path(path)
+        if not p.is_file():
+            raise FileNotFoundError(f"no such model file: {p}")
+        if p.stat().st_size > 16 * 1024 * 1024:
+            raise ModelError(f"{p}: larger than 16 MiB; not a model description")
+        try:
+            data = json.loads(p.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise ModelError(f"{p}: not valid JSON: {exc}") from exc
+        if not isinstance(data, dict) or data.get("format") != "eyesim-model":
+            raise ModelError(f"{p}: not an eyesim model description (format must be 'eyesim-model')")
+        if data.get("version") != 1:
+            raise ModelError(f"{p}: unsupported model description version {data.get('version')!r}")
+        try:
+            return _model_from_plain({k: v for k, v in data.items() if k not in ("format", "version")})
+        except (TypeError, KeyError) as exc:
+            raise ModelError(f"{p}: {exc}") from exc
+
+    def to_osim(self, path: Any, name: str = "eyesim_model") -> Any:
+        """Write an OpenSim 4.x model file that OpenSim 4.6 loads."""
+        from .osim import to_osim
+
+        return to_osim(self, path, name=name)
+
     def curves(self, muscle: str) -> "MuscleCurves":
         """The muscle's active force-length, passive force-length and
         force-velocity curves, as OpenSim 4.6 builds them."""
@@ -278,6 +333,50 @@ class MuscleCurves:
         self.force_velocity = Curve(_core.force_velocity_curve(m.force_velocity), "force_velocity")
 
 
+# -- plain data (JSON) -------------------------------------------------------------
+
+def _plain(model: "Model") -> dict[str, Any]:
+    d = {f.name: getattr(model, f.name) for f in dataclasses.fields(model) if f.init}
+    return {
+        "globe": dataclasses.asdict(d["globe"]),
+        "muscles": [dataclasses.asdict(m) for m in d["muscles"]],
+        "tissue": dataclasses.asdict(d["tissue"]),
+        "wrap_sphere_radius": list(d["wrap_sphere_radius"]),
+        "wrap_arc": d["wrap_arc"],
+    }
+
+
+def _build(cls: type, data: Any, what: str) -> Any:
+    if not isinstance(data, dict):
+        raise TypeError(f"{what} must be a table of parameters")
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        raise TypeError(f"{what} has unknown parameters {unknown}; allowed: {sorted(names)}")
+    return cls(**data)
+
+
+def _model_from_plain(d: dict[str, Any]) -> "Model":
+    unknown = sorted(set(d) - {"globe", "muscles", "tissue", "wrap_sphere_radius", "wrap_arc"})
+    if unknown:
+        raise TypeError(f"unknown model entries {unknown}")
+    muscles = []
+    for j, m in enumerate(d["muscles"]):
+        if not isinstance(m, dict):
+            raise TypeError(f"muscles[{j}] must be a table")
+        m = dict(m)
+        for k in ("origin", "pulley", "insertion"):
+            m[k] = tuple(m[k])
+        m["active_force_length"] = _build(ActiveForceLength, m.get("active_force_length", {}), f"muscles[{j}].active_force_length")
+        m["passive_force_length"] = _build(PassiveForceLength, m.get("passive_force_length", {}), f"muscles[{j}].passive_force_length")
+        m["force_velocity"] = _build(ForceVelocity, m.get("force_velocity", {}), f"muscles[{j}].force_velocity")
+        muscles.append(_build(Muscle, m, f"muscles[{j}]"))
+    return Model(globe=_build(Globe, d["globe"], "globe"), muscles=tuple(muscles),
+                 tissue=_build(Tissue, d["tissue"], "tissue"),
+                 wrap_sphere_radius=tuple(d.get("wrap_sphere_radius", (0.012, 0.012))),
+                 wrap_arc=d.get("wrap_arc", "geodesic"))
+
+
 # -- conversion to and from the C++ parameters -----------------------------------
 
 def _copy_fields(src: Any, dst: Any, cls: type) -> Any:
@@ -288,7 +387,8 @@ def _copy_fields(src: Any, dst: Any, cls: type) -> Any:
 
 def _to_core(model: Model) -> Any:
     p = _core.Parameters()
-    for value, what in [(model.globe.radius, "globe.radius"), (model.globe.mass, "globe.mass")]:
+    for value, what in [(model.globe.radius, "globe.radius"), (model.globe.mass, "globe.mass"),
+                        (model.globe.inertia, "globe.inertia")]:
         _check_number(value, what)
     p.globe = _copy_fields(model.globe, _core.GlobeParameters(), Globe)
     p.tissue = _copy_fields(model.tissue, _core.TissueParameters(), Tissue)

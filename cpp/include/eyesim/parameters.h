@@ -89,7 +89,12 @@ struct WrapSphere {
 
 struct GlobeParameters {
     double radius = 0.012;   ///< m
-    double mass = 0.0075;    ///< kg; inertia is that of a solid sphere, 2/5 m r^2
+    double mass = 0.0075;    ///< kg
+    /// Moment of inertia about any axis through the centre, kg m^2; 0 means a
+    /// solid sphere, 2/5 m r^2. An imported model whose other eye is slaved to
+    /// this one carries the sum of both globes' inertias here.
+    double inertia = 0.0;
+    double momentOfInertia() const { return inertia > 0 ? inertia : 0.4 * mass * radius * radius; }
 };
 
 /// Passive orbital tissue torque on each coordinate: -kp q - kc q^3 - kd qdot.

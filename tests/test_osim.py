@@ -1,0 +1,234 @@
+"""OpenSim interoperability: the released models read in, checked against
+OpenSim 4.6 running them; models written out and read back; hostile files."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import eyesim
+from conftest import MODELS, gaze_grid, opensim_kinematics
+from eyesim.expression import parse_polynomial
+from opensim_reference import (loadable_v4_xml, opensim_model, opensim_model_from_xml, run_open_loop,
+                               run_zero_order_hold)
+
+VERSIONS = ("v1", "v2", "v4")
+
+
+def released(v: str):
+    return MODELS / f"UPAT_Eye_Model_Passive_Pulleys_{v}.osim"
+
+
+@pytest.fixture(scope="module")
+def table():
+    m = eyesim.Model.upat().with_tissue(cubic_stiffness=34.5297e-4)
+    r = eyesim.simulate(m, eyesim.FixationController(-15, 5, onset_s=0.2), duration_s=1.0)
+    return r.time[::5], r.excitation[::5]
+
+
+@pytest.mark.parametrize("v", VERSIONS)
+def test_read_released_models(v):
+    model, ctrl = eyesim.load_osim(released(v))
+    upat = eyesim.Model.upat()
+    for name in upat.muscle_names:  # all muscle and curve parameters and path points
+        assert model.muscle(name) == upat.muscle(name)
+    assert model.tissue.linear_stiffness == 0.002225
+    assert model.globe.mass == 0.0075
+    # v1 locks the left eye; v2 and v4 slave it to the right one: twice the inertia
+    assert model.globe.moment_of_inertia == pytest.approx(4.32e-7 * (1 if v == "v1" else 2))
+    if v == "v4":
+        assert model.tissue.cubic_stiffness == pytest.approx(34.5297e-4)
+        assert model.tissue.damping == 0.002
+        assert ctrl == eyesim.FixationController(15, -15, velocity_deg_s=100, onset_s=0.5)
+    else:
+        assert model.tissue.cubic_stiffness == 0 and model.tissue.damping == 0 and ctrl is None
+    assert eyesim.Model.from_osim(released(v)) == model
+
+
+@pytest.mark.parametrize("v", VERSIONS)
+def test_imported_kinematics_equal_opensim(osim, v):
+    om = opensim_model(osim, v)
+    s = om.initSystem()
+    g = gaze_grid()[::3]
+    L, R, W = opensim_kinematics(osim, om, s, g)
+    model = eyesim.Model.from_osim(released(v))
+    k = model.kinematics(g)
+    assert np.abs(k["path_length"] - L).max() < 1e-5
+    assert np.abs(k["moment_arm"] - R).max() < 2e-6
+    np.testing.assert_array_equal(k["wrapping"], W)
+
+
+@pytest.mark.parametrize("v,bound", [("v1", 1e-5), ("v2", 1.5e-5), ("v4", 1e-5)])
+def test_imported_open_loop_dynamics_equal_opensim(osim, table, v, bound):
+    """Same excitation table through OpenSim's PrescribedController. v2 has no
+    tissue damping, so OpenSim's lengthening speed (from its own, slightly
+    inexact tangent points) shows most there: measured 1.0e-5 rad."""
+    t, e = table
+    report = np.arange(0.1, 1.0001, 0.1)
+    ref = run_open_loop(osim, opensim_model(osim, v), t, e, report)
+    model = eyesim.Model.from_osim(released(v)).with_wrap_arc("opensim_chords")
+    idx = np.round(report / 1e-3).astype(int)
+    ours = eyesim.simulate(model, eyesim.PrescribedExcitation(t, e), accuracy=1e-10)
+    assert np.abs(ours.q[idx] - ref).max() < bound
+    if v != "v1":  # the slaved left eye matters: ignoring it is far off
+        lone = eyesim.simulate(model.with_globe(inertia=0.0), eyesim.PrescribedExcitation(t, e), accuracy=1e-10)
+        assert np.abs(lone.q[idx] - ref).max() > 2e-4
+
+
+def test_v4_with_its_controller_equals_opensims_hold(osim):
+    model, ctrl = eyesim.load_osim(released("v4"))
+    model = model.with_wrap_arc("opensim_chords")
+    ours = eyesim.simulate(model, ctrl, duration_s=1.0, accuracy=1e-9)
+
+    def pd(t, q, u):
+        dq, du = ctrl.desired(t)
+        e = np.array([50 * (dq[0] - q[0]) + 1.5 * (du[0] - u[0]), 50 * (dq[1] - q[1]) + 1.5 * (du[1] - u[1]),
+                      100 * (dq[2] - q[2]) + 0.5 * (du[2] - u[2])])
+        x = np.zeros(6)
+        x[0 if e[0] < 0 else 1], x[2 if e[1] > 0 else 3], x[4 if e[2] < 0 else 5] = abs(e[0]), abs(e[1]), abs(e[2])
+        return x
+
+    _, qs = run_zero_order_hold(osim, opensim_model(osim, "v4"), pd, 1.0, 1e-4, accuracy=1e-7, report_every=1e-3)
+    assert np.abs(ours.q - qs).max() < 5e-4
+    # and the authors' own OpenSim 4.0 run of v4 (RK-Merson at 1e-3, their plugin) ends where ours does
+    r40 = eyesim.Result.load(MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto")
+    np.testing.assert_allclose(ours.q[-1, :2], r40.q[-1, :2], atol=3e-3)
+
+
+@pytest.mark.parametrize("variant", ["upat", "weak_lr", "soft_tissue"])
+def test_written_models_load_in_opensim_and_match(osim, tmp_path, table, variant):
+    model = {"upat": eyesim.Model.upat(),
+             "weak_lr": eyesim.Model.upat().with_muscle("LR", max_isometric_force=0.5, optimal_fiber_length=0.045),
+             "soft_tissue": eyesim.Model.upat().with_tissue(linear_stiffness=1e-3, cubic_stiffness=1e-2, damping=5e-4)}[variant]
+    path = model.to_osim(tmp_path / f"{variant}.osim")
+    # ours -> .osim -> ours (the file states the inertia explicitly)
+    assert eyesim.Model.from_osim(path) == model.with_globe(inertia=model.globe.moment_of_inertia)
+    # ours -> .osim -> OpenSim: kinematics and dynamics
+    om = osim.Model(str(path))
+    s = om.initSystem()
+    g = gaze_grid()
+    L, R, W = opensim_kinematics(osim, om, s, g)
+    k = model.with_wrap_arc("opensim_chords").kinematics(g)
+    assert np.abs(k["path_length"] - L).max() < 2e-7
+    assert np.abs(k["moment_arm"] - R).max() < 2e-6
+    t, e = table
+    report = np.arange(0.1, 1.0001, 0.1)
+    ref = run_open_loop(osim, osim.Model(str(path)), t, e, report)
+    ours = eyesim.simulate(model.with_wrap_arc("opensim_chords"), eyesim.PrescribedExcitation(t, e), accuracy=1e-10)
+    assert np.abs(ours.q[np.round(report / 1e-3).astype(int)] - ref).max() < 1e-5
+
+
+def test_json_description_round_trip(tmp_path):
+    m = eyesim.Model.from_osim(released("v4")).with_muscle("SO", max_isometric_force=0.3)
+    m.save(tmp_path / "m.json")
+    assert eyesim.Model.load(tmp_path / "m.json") == m
+
+
+def test_convert_cli(tmp_path):
+    from eyesim.cli import main
+
+    assert main(["convert", str(released("v4")), str(tmp_path / "v4.json")]) == 0
+    assert main(["convert", str(tmp_path / "v4.json"), str(tmp_path / "v4.osim")]) == 0
+    assert eyesim.Model.from_osim(tmp_path / "v4.osim") == eyesim.Model.from_osim(released("v4"))
+    assert main(["convert", str(tmp_path / "v4.json"), str(tmp_path / "v4.txt")]) == 2
+
+
+# -- refusals ------------------------------------------------------------------------
+
+def _write(tmp_path, text: str):
+    p = tmp_path / "m.osim"
+    p.write_text(text)
+    return p
+
+
+def _edited(old: str, new: str, v: str = "v2") -> str:
+    xml = released(v).read_text()
+    assert old in xml
+    return xml.replace(old, new, 1)
+
+
+@pytest.mark.parametrize("xml,match", [
+    ('<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;">]>'
+     "<OpenSimDocument><Model>&lol2;</Model></OpenSimDocument>", "unsafe XML"),
+    ('<?xml version="1.0"?><!DOCTYPE x [<!ENTITY e SYSTEM "file:///etc/passwd">]>'
+     "<OpenSimDocument><Model>&e;</Model></OpenSimDocument>", "unsafe XML"),
+    ("<OpenSimDocument><Model><BodySet>", "malformed or truncated"),
+    ("not xml at all", "malformed"),
+    ("<Other/>", "not an OpenSim model"),
+])
+def test_hostile_or_broken_files(tmp_path, xml, match):
+    with pytest.raises(eyesim.ModelError, match=match):
+        eyesim.load_osim(_write(tmp_path, xml))
+
+
+def test_truncated_released_file(tmp_path):
+    text = released("v2").read_text()
+    with pytest.raises(eyesim.ModelError, match="malformed or truncated"):
+        eyesim.load_osim(_write(tmp_path, text[: len(text) // 2]))
+
+
+def test_size_limit(tmp_path, monkeypatch):
+    import eyesim.osim as o
+
+    monkeypatch.setattr(o, "MAX_BYTES", 1000)
+    with pytest.raises(eyesim.ModelError, match="limit"):
+        eyesim.load_osim(released("v2"))
+
+
+def test_missing_file():
+    with pytest.raises(FileNotFoundError):
+        eyesim.load_osim(MODELS / "nope.osim")
+
+
+@pytest.mark.parametrize("old,new,match", [
+    ("<SpringGeneralizedForce name=\"add_adb_tissue\">",
+     "<CoordinateLimitForce name=\"limit\"><coordinate>r_eye_add_abd</coordinate></CoordinateLimitForce>"
+     "<SpringGeneralizedForce name=\"add_adb_tissue\">", "CoordinateLimitForce"),
+    ("<ControllerSet name=\"Controllers\">\n\t\t\t<objects />",
+     "<ControllerSet name=\"Controllers\">\n\t\t\t<objects><PrescribedController name=\"pc\"/></objects>",
+     "PrescribedController"),
+    ("<dimensions> 0.012 0.012 0.012</dimensions>", "<dimensions> 0.012 0.013 0.012</dimensions>", "equal radii"),
+    ("<ignore_tendon_compliance>true</ignore_tendon_compliance>", "<ignore_tendon_compliance>false</ignore_tendon_compliance>", "elastic tendon"),
+    ("<axis>0 1 0</axis>", "<axis>1 0 0</axis>", "axis"),
+    ("<mass_center> 0 0 0</mass_center>\n\t\t\t\t\t<inertia_xx>4.32e-007", "<mass_center> 0.001 0 0</mass_center>\n\t\t\t\t\t<inertia_xx>4.32e-007", "mass centre"),
+    ("<stiffness>0.002225</stiffness>", "<stiffness>0.003</stiffness>", "same on all three"),
+    ("<pennation_angle_at_optimal>0</pennation_angle_at_optimal>", "<pennation_angle_at_optimal>0.1</pennation_angle_at_optimal>", "pennation"),
+])
+def test_unsupported_physics_is_refused_by_name(tmp_path, old, new, match):
+    with pytest.raises(eyesim.ModelError, match=match):
+        eyesim.load_osim(_write(tmp_path, _edited(old, new)))
+
+
+def test_unsupported_expression_is_named(tmp_path):
+    xml = _edited("-0.002225*q-34.5297*0.0001*q^3-1*0.002*qdot", "-0.002225*sin(q)", "v4")
+    with pytest.raises(eyesim.ModelError, match=r"sin\(q\)"):
+        eyesim.load_osim(_write(tmp_path, xml))
+
+
+def test_ignored_elements_do_not_matter(tmp_path):
+    """Meshes, markers and appearance change nothing."""
+    xml = released("v2").read_text().replace("sclera.obj", "other.obj").replace("<location> 0.3 0 0 </location>",
+                                                                               "<location> 0.1 0.2 0 </location>")
+    assert eyesim.load_osim(_write(tmp_path, xml))[0] == eyesim.load_osim(released("v2"))[0]
+
+
+@pytest.mark.parametrize("expr,poly", [
+    ("-0.002225*q-34.5297*0.0001*q^3-1*0.002*qdot", {(1, 0): -0.002225, (3, 0): -34.5297e-4, (0, 1): -0.002}),
+    ("(q+1)^2-2*q", {(2, 0): 1.0, (0, 0): 1.0}),
+    ("-q/2+qdot*q", {(1, 0): -0.5, (1, 1): 1.0}),
+    ("1e-3*q", {(1, 0): 1e-3}),
+])
+def test_expression_parser(expr, poly):
+    got = parse_polynomial(expr)
+    assert got.keys() == poly.keys()
+    for k in poly:
+        assert got[k] == pytest.approx(poly[k], rel=1e-15)
+
+
+@pytest.mark.parametrize("expr", ["sin(q)", "q/q", "q^0.5", "x*q", "2**3", "1e999*q", "q^99", "((((q", "__import__('os')",
+                                  "q;1", "exp(q)", "q^-1", "(" * 500 + "q" + ")" * 500])
+def test_expression_parser_refuses(expr):
+    with pytest.raises(eyesim.ModelError):
+        parse_polynomial(expr)
