@@ -232,3 +232,31 @@ def test_expression_parser(expr, poly):
 def test_expression_parser_refuses(expr):
     with pytest.raises(eyesim.ModelError):
         parse_polynomial(expr)
+
+
+def test_ranges_and_defaults_are_read_and_written(tmp_path):
+    model = eyesim.Model.from_osim(released("v2"))
+    assert model.coordinate_ranges == ((-0.698132, 0.698132), (-0.698132, 0.698132), (-0.174533, 0.174533))
+    changed = dataclasses.replace(model, coordinate_ranges=((-0.5, 0.6), (-0.4, 0.4), (-0.1, 0.2)),
+                                  default_q=(0.1, -0.05, 0.0))
+    back = eyesim.Model.from_osim(changed.to_osim(tmp_path / "c.osim"))
+    assert back.coordinate_ranges == changed.coordinate_ranges and back.default_q == changed.default_q
+    r = eyesim.simulate(back, eyesim.ConstantExcitation((0.0,) * 6), duration_s=0.01)
+    np.testing.assert_allclose(r.q[0], (0.1, -0.05, 0.0))  # the file's default values start the run
+
+
+def test_load_opensim_manager_states(osim, tmp_path, table):
+    """Result.load reads what OpenSim 4.6's own Manager writes."""
+    t, e = table
+    om = opensim_model(osim, "v4")
+    run_open_loop(osim, om, t, e, [0.2])
+    # run_open_loop leaves no manager; run one here and write its states table
+    s = om.initSystem()
+    mgr = osim.Manager(om)
+    s.setTime(0.0)
+    mgr.initialize(s)
+    mgr.integrate(0.2)
+    osim.STOFileAdapter.write(mgr.getStatesTable(), str(tmp_path / "states.sto"))
+    r = eyesim.Result.load(tmp_path / "states.sto", model=eyesim.Model.from_osim(released("v4")))
+    assert r.q.shape[1] == 3 and r.time[-1] == pytest.approx(0.2)
+    assert np.all(np.isfinite(r.force))

@@ -122,6 +122,11 @@ class Model:
     tissue: Tissue
     wrap_sphere_radius: tuple[float, float] = (0.012, 0.012)  # recti, obliques (m)
     wrap_arc: WrapArc = "geodesic"
+    # coordinate ranges (rad) as the released model declares them (add_abd, sup_inf, inc_exc);
+    # they do not limit the dynamics, they say where the model is meant to be used
+    coordinate_ranges: tuple[tuple[float, float], ...] = ((-0.698132, 0.698132), (-0.698132, 0.698132),
+                                                          (-0.174533, 0.174533))
+    default_q: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, e.g. a model file's default values
     _parameters: Any = field(init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
@@ -129,6 +134,12 @@ class Model:
             raise ValueError(f"muscles must be, in order, {MUSCLE_NAMES}")
         if self.wrap_arc not in ("geodesic", "opensim_chords"):
             raise ValueError(f"wrap_arc must be 'geodesic' or 'opensim_chords', not {self.wrap_arc!r}")
+        rng = np.asarray(self.coordinate_ranges, dtype=float)
+        if rng.shape != (3, 2) or not np.all(np.isfinite(rng)) or np.any(rng[:, 0] >= rng[:, 1]):
+            raise ValueError(f"coordinate_ranges must be three finite (low, high) pairs in rad with low < high, "
+                             f"got {self.coordinate_ranges!r}")
+        object.__setattr__(self, "coordinate_ranges", tuple((float(a), float(b)) for a, b in rng))
+        object.__setattr__(self, "default_q", _check_point(self.default_q, "default_q"))
         for m in self.muscles:
             if m.wrap_sphere not in WRAP_SPHERES:
                 raise ValueError(f"{m.name}.wrap_sphere must be one of {WRAP_SPHERES}, not {m.wrap_sphere!r}")
@@ -136,7 +147,8 @@ class Model:
 
     def __reduce__(self) -> tuple[Any, ...]:
         # the C++ parameters are rebuilt (and re-validated) on unpickling
-        return (Model, (self.globe, self.muscles, self.tissue, self.wrap_sphere_radius, self.wrap_arc))
+        return (Model, (self.globe, self.muscles, self.tissue, self.wrap_sphere_radius, self.wrap_arc,
+                        self.coordinate_ranges, self.default_q))
 
     # -- construction --------------------------------------------------------
     @classmethod
@@ -343,6 +355,8 @@ def _plain(model: "Model") -> dict[str, Any]:
         "tissue": dataclasses.asdict(d["tissue"]),
         "wrap_sphere_radius": list(d["wrap_sphere_radius"]),
         "wrap_arc": d["wrap_arc"],
+        "coordinate_ranges": [list(r) for r in d["coordinate_ranges"]],
+        "default_q": list(d["default_q"]),
     }
 
 
@@ -357,7 +371,8 @@ def _build(cls: type, data: Any, what: str) -> Any:
 
 
 def _model_from_plain(d: dict[str, Any]) -> "Model":
-    unknown = sorted(set(d) - {"globe", "muscles", "tissue", "wrap_sphere_radius", "wrap_arc"})
+    unknown = sorted(set(d) - {"globe", "muscles", "tissue", "wrap_sphere_radius", "wrap_arc",
+                               "coordinate_ranges", "default_q"})
     if unknown:
         raise TypeError(f"unknown model entries {unknown}")
     muscles = []
@@ -374,7 +389,10 @@ def _model_from_plain(d: dict[str, Any]) -> "Model":
     return Model(globe=_build(Globe, d["globe"], "globe"), muscles=tuple(muscles),
                  tissue=_build(Tissue, d["tissue"], "tissue"),
                  wrap_sphere_radius=tuple(d.get("wrap_sphere_radius", (0.012, 0.012))),
-                 wrap_arc=d.get("wrap_arc", "geodesic"))
+                 wrap_arc=d.get("wrap_arc", "geodesic"),
+                 **({"coordinate_ranges": tuple(tuple(r) for r in d["coordinate_ranges"])}
+                    if "coordinate_ranges" in d else {}),
+                 **({"default_q": tuple(d["default_q"])} if "default_q" in d else {}))
 
 
 # -- conversion to and from the C++ parameters -----------------------------------

@@ -235,13 +235,16 @@ class _Reader:
             raise self.fail(f"the eye {eye} must hang from ground, not {parent}")
         coords = self.check_joint(joint, pframe, must_be_at_origin=True)
         cmap = dict(zip(coords, COORDINATE_NAMES))
-        ranges = []
+        ranges: dict[str, tuple[float, ...]] = {}
+        defaults: dict[str, float] = {}
         for c in self.coordinates(joint):
-            if c.get("name") in cmap:
-                ranges.append((cmap[c.get("name")], _floats(_text(c, "range", "-1.5708 1.5708"), 2,
-                                                            f"coordinate {c.get('name')} range")))
-                if _bool(c, "locked", False) or _bool(c, "prescribed", False) and c.find("prescribed_function") is not None and len(c.find("prescribed_function")):
-                    raise self.fail(f"coordinate {c.get('name')} is locked or prescribed: not supported")
+            cname = c.get("name")
+            if cname in cmap:
+                ranges[cmap[cname]] = _floats(_text(c, "range", "-1.5708 1.5708"), 2, f"coordinate {cname} range")
+                defaults[cmap[cname]] = _float(c, "default_value", f"coordinate {cname}", 0.0)
+                pf = c.find("prescribed_function")
+                if _bool(c, "locked", False) or (_bool(c, "prescribed", False) and pf is not None and len(pf)):
+                    raise self.fail(f"coordinate {cname} is locked or prescribed: not supported")
         inertia = self.inertia(bodies[eye], eye)
         inertia_total = inertia + self.slaved_inertia(bodies, joints, eye, coords)
         radius_by_object = self.wrap_objects(bodies[eye])
@@ -269,6 +272,8 @@ class _Reader:
             muscles=final,
             tissue=self.tissue(forces, cmap),
             wrap_sphere_radius=(radius_by_object[spheres[0]], radius_by_object[spheres[1]]),
+            coordinate_ranges=tuple(ranges.get(c, (-math.pi / 2, math.pi / 2)) for c in COORDINATE_NAMES),
+            default_q=tuple(defaults.get(c, 0.0) for c in COORDINATE_NAMES),
         )
         self.check_other_sets()
         return model, self.controller()
@@ -533,12 +538,11 @@ def to_osim(model: Model, path: str | os.PathLike[str], name: str = "eyesim_mode
     _el(j, "socket_parent_frame", "/ground")
     _el(j, "socket_child_frame", "/bodyset/r_eye")
     coords = _el(j, "coordinates")
-    for c in COORDINATE_NAMES:
+    for k, c in enumerate(COORDINATE_NAMES):
         co = _el(coords, "Coordinate", name=f"r_eye_{c}")
-        _el(co, "default_value", 0.0)
+        _el(co, "default_value", model.default_q[k])
         _el(co, "default_speed_value", 0.0)
-        lim = 0.174533 if c == "inc_exc" else 0.698132
-        _el(co, "range", (-lim, lim))
+        _el(co, "range", model.coordinate_ranges[k])
         _el(co, "clamped", "false")
         _el(co, "locked", "false")
     st = _el(j, "SpatialTransform")

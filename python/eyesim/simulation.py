@@ -30,12 +30,12 @@ def simulate(
     output_step_s: float = 1e-3,
     accuracy: float = 1e-6,
     integrator: str = "rk-merson",
-    initial_q: Sequence[float] = (0.0, 0.0, 0.0),
+    initial_q: Sequence[float] | None = None,
     initial_u: Sequence[float] = (0.0, 0.0, 0.0),
     initial_activation: Sequence[float] | None = None,
 ) -> Result:
     """Integrate the eye plant driven by ``controller`` from rest at
-    ``initial_q`` (rad). Outputs at exact multiples of ``output_step_s``.
+    ``initial_q`` (rad; default ``model.default_q``, the primary position). Outputs at exact multiples of ``output_step_s``.
     Activations start at equilibrium with the starting excitations unless
     ``initial_activation`` (6 values in [0, 1]) is given. The GIL is released
     while C++ integrates."""
@@ -47,7 +47,7 @@ def simulate(
     acc = finite_number(accuracy, "accuracy", low=0, high=1, low_open=True, high_open=True)
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, not {integrator!r}")
-    q0, lead = as_gazes(initial_q, "initial_q")
+    q0, lead = as_gazes(model.default_q if initial_q is None else initial_q, "initial_q")
     u0, lead_u = as_gazes(initial_u, "initial_u")
     if lead != () or lead_u != ():
         raise ValueError("initial_q and initial_u must each be 3 numbers")
