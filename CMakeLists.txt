@@ -35,6 +35,8 @@ add_library(eyesim STATIC
   cpp/src/plant.cpp
   cpp/src/controller.cpp
   cpp/src/statics.cpp
+  cpp/src/dynamics.cpp
+  cpp/src/integrator.cpp
   cpp/src/simulation.cpp)
 add_library(eyesim::eyesim ALIAS eyesim)
 target_include_directories(eyesim PUBLIC

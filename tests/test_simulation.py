@@ -230,3 +230,28 @@ def test_to_dataframe(saccade):
     assert df.shape[0] == 1001
     np.testing.assert_array_equal(df["q_add_abd_rad"].to_numpy(), saccade.q[:, 0])
     np.testing.assert_array_equal(df["force_LR_N"].to_numpy(), saccade.force[:, 0])
+
+
+@pytest.mark.parametrize("model", [eyesim.Model.upat(), eyesim.Model.upat().with_tissue(damping=0.0),
+                                   eyesim.Model.upat().with_muscle("IO", max_isometric_force=0.2)
+                                   .with_globe(inertia=8.64e-7).with_wrap_arc("opensim_chords")])
+def test_standalone_fast_path_equals_simbody(model):
+    """The closed-form plant with Dormand-Prince and the EyePlant on Simbody
+    are two independent formulations of the same physics."""
+    c = eyesim.GazePlan([(0.05, -12, 6), (0.3, 10, -8)])
+    simbody = eyesim.simulate(model, c, duration_s=0.6, accuracy=1e-10, integrator="rk-merson")
+    fast = eyesim.simulate(model, c, duration_s=0.6, accuracy=1e-10, integrator="dopri5")
+    assert np.abs(fast.q - simbody.q).max() < 3e-8  # both integrators at 1e-10
+    assert np.abs(fast.u - simbody.u).max() < 1e-6
+    np.testing.assert_allclose(fast.force, simbody.force, atol=1e-8)
+    np.testing.assert_allclose(fast.path_length, simbody.path_length, atol=1e-14)
+    np.testing.assert_allclose(fast.tissue_torque, simbody.tissue_torque, atol=1e-10)
+
+
+def test_dense_output_is_accurate():
+    """Outputs interpolated inside steps agree with a much finer run."""
+    m = eyesim.Model.upat()
+    c = eyesim.FixationController(-15, 0, onset_s=0.05)
+    coarse = eyesim.simulate(m, c, duration_s=0.2, output_step_s=1e-4, accuracy=1e-8, integrator="dopri5")
+    fine = eyesim.simulate(m, c, duration_s=0.2, output_step_s=1e-4, accuracy=1e-12, integrator="dopri5")
+    assert np.abs(coarse.q - fine.q).max() < 1e-7

@@ -12,8 +12,7 @@ class CallbackController : public eyesim::Controller {
 public:
     explicit CallbackController(py::function fn) : fn_(std::move(fn)) {}
     /// Takes the GIL; a Python exception is kept and the run is stopped.
-    void computeExcitations(const SimTK::State& s, const eyesim::EyePlant& eye,
-                            eyesim::Excitations& out) const override;
+    void computeExcitations(const eyesim::ControlInput& in, eyesim::Excitations& out) const override;
     /// Re-raises (with the GIL held) a Python exception the callback raised.
     void rethrowPending() const;
 

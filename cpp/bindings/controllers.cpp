@@ -11,14 +11,14 @@ namespace eyesim_py {
 
 using namespace eyesim;
 
-void CallbackController::computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const {
+void CallbackController::computeExcitations(const ControlInput& in, Excitations& out) const {
     py::gil_scoped_acquire gil;
     if (pending_) throw std::runtime_error("callback controller failed earlier in this run");
     try {
-        const SimTK::Vec3 q = eye.coordinates(s), u = eye.speeds(s);
+        const SimTK::Vec3 &q = in.q, &u = in.u;
         py::array_t<double> qa(3), ua(3);
         for (int k = 0; k < 3; ++k) { qa.mutable_at(k) = q[k]; ua.mutable_at(k) = u[k]; }
-        py::object r = fn_(s.getTime(), qa, ua);
+        py::object r = fn_(in.time, qa, ua);
         auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
         if (!arr || arr.size() != kNumMuscles)
             throw py::value_error("callback controller must return 6 excitations (LR, MR, SR, IR, SO, IO)");

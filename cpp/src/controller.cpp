@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "eyesim/plant.h"
 
 namespace eyesim {
 
@@ -59,11 +58,10 @@ bool FixationController::desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) co
     return true;
 }
 
-void FixationController::computeExcitations(const SimTK::State& s, const EyePlant& eye,
-                                            Excitations& out) const {
+void FixationController::computeExcitations(const ControlInput& in, Excitations& out) const {
     SimTK::Vec3 dq, du;
-    desired(s.getTime(), dq, du);
-    pdExcitations(gains_, dq, du, eye.coordinates(s), eye.speeds(s), out);
+    desired(in.time, dq, du);
+    pdExcitations(gains_, dq, du, in.q, in.u, out);
 }
 
 GazePlan::GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains) : gains_(gains) {
@@ -95,10 +93,10 @@ bool GazePlan::desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const {
     return true;
 }
 
-void GazePlan::computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const {
+void GazePlan::computeExcitations(const ControlInput& in, Excitations& out) const {
     SimTK::Vec3 dq, du;
-    desired(s.getTime(), dq, du);
-    pdExcitations(gains_, dq, du, eye.coordinates(s), eye.speeds(s), out);
+    desired(in.time, dq, du);
+    pdExcitations(gains_, dq, du, in.q, in.u, out);
 }
 
 PrescribedExcitation::PrescribedExcitation(std::vector<double> time, std::vector<double> values)
@@ -131,8 +129,8 @@ void PrescribedExcitation::at(double t, Excitations& out) const {
         out[i] = (1 - w) * values_[j0 * kNumMuscles + i] + w * values_[j1 * kNumMuscles + i];
 }
 
-void PrescribedExcitation::computeExcitations(const SimTK::State& s, const EyePlant&, Excitations& out) const {
-    at(s.getTime(), out);
+void PrescribedExcitation::computeExcitations(const ControlInput& in, Excitations& out) const {
+    at(in.time, out);
 }
 
 }  // namespace eyesim

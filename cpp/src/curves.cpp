@@ -35,6 +35,24 @@ inline double horner2(const std::array<double, 6>& c, double t) {
     return ((20 * c[5] * t + 12 * c[4]) * t + 6 * c[3]) * t + 2 * c[2];
 }
 
+// Safeguarded Newton for x(t) = x on [0, 1] from t0 (x(t) increases).
+double solveT(const std::array<double, 6>& c, double x, double t) {
+    double lo = 0.0, hi = 1.0;
+    const double tol = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(x));
+    for (int it = 0; it < 60; ++it) {
+        const double f = horner(c, t) - x;
+        if (std::abs(f) <= tol) break;
+        if (f > 0) hi = t; else lo = t;
+        const double df = horner1(c, t);
+        double tn = (df > 0) ? t - f / df : 0.5 * (lo + hi);
+        if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
+        if (std::abs(tn - t) < 1e-16) { t = tn; break; }
+        t = tn;
+        if (hi - lo < 1e-16) break;
+    }
+    return t;
+}
+
 }  // namespace
 
 void cornerControlPoints(double x0, double y0, double dydx0, double x1, double y1,
@@ -66,6 +84,13 @@ SmoothSegmentedCurve::SmoothSegmentedCurve(std::vector<ControlPoints> x,
         xpoly_.push_back(toPower(x[s]));
         ypoly_.push_back(toPower(y[s]));
         section_begin_.push_back(x[s][0]);
+        section_end_.push_back(x[s][5]);
+        std::array<double, kTableSize + 1> tab{};
+        for (int j = 0; j <= kTableSize; ++j) {
+            const double xj = x[s][0] + (x[s][5] - x[s][0]) * j / kTableSize;
+            tab[j] = (x[s][5] > x[s][0]) ? solveT(xpoly_.back(), xj, static_cast<double>(j) / kTableSize) : 0.5;
+        }
+        ttable_.push_back(tab);
     }
     x_begin_ = x.front()[0];
     x_end_ = x.back()[5];
@@ -73,25 +98,21 @@ SmoothSegmentedCurve::SmoothSegmentedCurve(std::vector<ControlPoints> x,
     y_end_ = y.back()[5];
 }
 
+
 void SmoothSegmentedCurve::locate(double x, int& section, double& t) const {
     int s = static_cast<int>(section_begin_.size()) - 1;
     while (s > 0 && x < section_begin_[s]) --s;
     const auto& c = xpoly_[s];
-    // Safeguarded Newton on the monotone x(t): brackets keep it inside [0, 1].
-    double lo = 0.0, hi = 1.0;
-    const double x0 = c[0], x1 = horner(c, 1.0);
-    t = (x1 > x0) ? (x - x0) / (x1 - x0) : 0.5;
-    t = std::min(1.0, std::max(0.0, t));
-    for (int it = 0; it < 100; ++it) {
-        const double f = horner(c, t) - x;
-        if (f > 0) hi = t; else lo = t;
-        const double df = horner1(c, t);
-        double tn = (df > 0) ? t - f / df : 0.5 * (lo + hi);
-        if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
-        if (std::abs(tn - t) < 1e-15) { t = tn; break; }
-        t = tn;
-        if (hi - lo < 1e-16) break;
+    // start from the tabulated inverse, then polish by Newton
+    const double x0 = c[0], x1 = section_end_[s];
+    double t0 = 0.5;
+    if (x1 > x0) {
+        const double r = std::min(1.0, std::max(0.0, (x - x0) / (x1 - x0))) * kTableSize;
+        const int j = std::min(kTableSize - 1, static_cast<int>(r));
+        const auto& tab = ttable_[s];
+        t0 = tab[j] + (r - j) * (tab[j + 1] - tab[j]);
     }
+    t = solveT(c, x, t0);
     section = s;
 }
 

@@ -15,26 +15,41 @@ double arcLength(double radius, double angle, WrapArc rule) {
     return n * 2 * radius * std::sin(0.5 * angle / n);
 }
 
-PathGeometry musclePath(const Vec3& origin, const Vec3& pulley, const Vec3& insertion,
-                        double r, WrapArc rule) {
-    PathGeometry g;
-    const double first = (pulley - origin).norm();
-    const double p = pulley.norm(), i = insertion.norm();
-    if (!(p > r && i > r))
+PathConstants::PathConstants(const Vec3& origin, const Vec3& p, double insertion_radius, double r, WrapArc arc)
+    : pulley(p), radius(r), first((p - origin).norm()), pulley_distance(p.norm()),
+      insertion_distance(insertion_radius), rule(arc) {
+    if (!(pulley_distance > r && insertion_distance > r))
         throw std::invalid_argument("muscle path: pulley and insertion must lie outside the wrap sphere");
-    const Vec3 ph = pulley / p, ih = insertion / i;
+    pulley_unit = p / pulley_distance;
+    cos_p = r / pulley_distance;
+    sin_p = std::sqrt(1 - cos_p * cos_p);
+    cos_i = r / insertion_distance;
+    sin_i = std::sqrt(1 - cos_i * cos_i);
+    half_angles = std::acos(cos_p) + std::acos(cos_i);
+    tangent_p = std::sqrt(pulley_distance * pulley_distance - r * r);
+    tangent_i = std::sqrt(insertion_distance * insertion_distance - r * r);
+}
+
+PathGeometry musclePath(const Vec3& origin, const Vec3& pulley, const Vec3& insertion, double r, WrapArc rule) {
+    return musclePath(PathConstants(origin, pulley, insertion.norm(), r, rule), insertion);
+}
+
+PathGeometry musclePath(const PathConstants& c, const Vec3& insertion) {
+    PathGeometry g;
+    const double r = c.radius;
+    const Vec3& ph = c.pulley_unit;
+    const Vec3 ih = insertion / c.insertion_distance;
     const Vec3 cr = SimTK::cross(ph, ih);
     const double sinTheta = cr.norm();
     const double theta = std::atan2(sinTheta, SimTK::dot(ph, ih));
-    const double aP = std::acos(r / p), aI = std::acos(r / i);
-    const double phi = theta - aP - aI;
+    const double phi = theta - c.half_angles;
 
     // The segment clears the sphere exactly when the angle between the end
     // points does not exceed the sum of their tangent-cone half-angles.
     if (phi <= 0) {
-        const Vec3 d = pulley - insertion;
+        const Vec3 d = c.pulley - insertion;
         const double straight = d.norm();
-        g.length = g.geodesic_length = first + straight;
+        g.length = g.geodesic_length = c.first + straight;
         g.insertion_direction = d / straight;
         g.pulley_direction = -g.insertion_direction;
         g.tangent_pulley_side = g.tangent_insertion_side = insertion;
@@ -50,17 +65,17 @@ PathGeometry musclePath(const Vec3& origin, const Vec3& pulley, const Vec3& inse
         n = n / n.norm();
     }
     // Tangent points: the end directions rotated towards each other within the plane.
-    const Vec3 t1 = r * (std::cos(aP) * ph + std::sin(aP) * SimTK::cross(n, ph));
-    const Vec3 t2 = r * (std::cos(aI) * ih + std::sin(aI) * SimTK::cross(ih, n));
-    const double lp = std::sqrt(p * p - r * r), li = std::sqrt(i * i - r * r);
+    const Vec3 t1 = r * (c.cos_p * ph + c.sin_p * SimTK::cross(n, ph));
+    const Vec3 t2 = r * (c.cos_i * ih + c.sin_i * SimTK::cross(ih, n));
     g.wrapping = true;
     g.arc_angle = phi;
     g.tangent_pulley_side = t1;
     g.tangent_insertion_side = t2;
-    g.insertion_direction = (t2 - insertion) / li;
-    g.pulley_direction = (t1 - pulley) / lp;
-    g.geodesic_length = first + lp + li + r * phi;
-    g.length = first + lp + li + arcLength(r, phi, rule);
+    g.insertion_direction = (t2 - insertion) / c.tangent_i;
+    g.pulley_direction = (t1 - c.pulley) / c.tangent_p;
+    g.geodesic_length = c.first + c.tangent_p + c.tangent_i + r * phi;
+    g.length = (c.rule == WrapArc::Geodesic) ? g.geodesic_length
+                                             : c.first + c.tangent_p + c.tangent_i + arcLength(r, phi, c.rule);
     return g;
 }
 

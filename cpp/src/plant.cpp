@@ -61,7 +61,13 @@ struct EyePlant::Impl {
 
     void excitations(const State& s, const EyePlant& eye, Excitations& e) const {
         if (controller) {
-            controller->computeExcitations(s, eye, e);
+            ControlInput in;
+            in.time = s.getTime();
+            in.q = q(s);
+            in.u = u(s);
+            in.state = &s;
+            in.eye = &eye;
+            controller->computeExcitations(in, e);
         } else {
             const Vector& v = Value<Vector>::downcast(forces->getDiscreteVariable(s, excitationVar));
             for (int i = 0; i < kNumMuscles; ++i) e[i] = v[i];

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "eyesim/dynamics.h"
+#include "eyesim/integrator.h"
 #include "eyesim/plant.h"
 
 namespace eyesim {
@@ -21,8 +23,9 @@ void validate(const SimulationOptions& o) {
         if (!std::isfinite(o.initial_q[k]) || !std::isfinite(o.initial_u[k])) bad("initial_q and initial_u must be finite");
     for (double a : o.initial_activation)
         if (!std::isnan(a) && !(a >= 0 && a <= 1)) bad("initial_activation must be in [0, 1]");
-    if (o.integrator != "rk-merson" && o.integrator != "rk3" && o.integrator != "rk-feldberg" && o.integrator != "cpodes")
-        bad("integrator must be one of rk-merson, rk3, rk-feldberg, cpodes");
+    if (o.integrator != "rk-merson" && o.integrator != "rk3" && o.integrator != "rk-feldberg" &&
+        o.integrator != "cpodes" && o.integrator != "dopri5")
+        bad("integrator must be one of rk-merson, rk3, rk-feldberg, cpodes (Simbody), dopri5 (standalone fast path)");
 }
 
 namespace {
@@ -59,9 +62,77 @@ void record(const EyePlant& eye, const State& s, const Controller* c, Simulation
 
 }  // namespace
 
+namespace {
+
+// The standalone fast path: the closed-form right-hand side and Dormand-Prince
+// with dense output (outputs cost no steps).
+SimulationResult simulateStandalone(const Parameters& p, std::shared_ptr<const Controller> controller,
+                                    const SimulationOptions& o) {
+    const PlantModel model(p);
+    const Controller& c = *controller;
+    double x[kStateSize];
+    for (int k = 0; k < 3; ++k) { x[k] = o.initial_q[k]; x[3 + k] = o.initial_u[k]; }
+    for (int i = 0; i < kNumMuscles; ++i) x[6 + i] = 0;
+    PlantOutputs out;
+    double xd[kStateSize];
+    plantDerivatives(model, c, 0.0, x, xd, &out);
+    for (int i = 0; i < kNumMuscles; ++i)
+        x[6 + i] = std::isnan(o.initial_activation[i]) ? out.excitation[i] : o.initial_activation[i];
+
+    const long n = static_cast<long>(std::floor(o.duration / o.output_step + 1e-9));
+    SimulationResult r;
+    auto record = [&](double t, const double* s) {
+        plantDerivatives(model, c, t, s, xd, &out);
+        r.time.push_back(t);
+        for (int k = 0; k < 3; ++k) {
+            r.q.push_back(s[k]);
+            r.u.push_back(s[3 + k]);
+            r.tissue_torque.push_back(out.tissue_torque[k]);
+        }
+        for (int i = 0; i < kNumMuscles; ++i) {
+            r.activation.push_back(s[6 + i]);
+            r.excitation.push_back(out.excitation[i]);
+            r.force.push_back(out.fiber[i].tension);
+            r.fiber_length.push_back(out.fiber[i].fiber_length);
+            r.fiber_velocity.push_back(out.fiber[i].fiber_velocity);
+            r.path_length.push_back(out.path_length[i]);
+        }
+        Vec3 dq(0), du(0);
+        if (c.desired(t, dq, du)) {
+            r.has_desired = true;
+            for (int k = 0; k < 3; ++k) { r.desired_q.push_back(dq[k]); r.desired_u.push_back(du[k]); }
+        }
+    };
+    Dopri5 integ(kStateSize, [&](double t, const double* s, double* d) { plantDerivatives(model, c, t, s, d); },
+                 o.accuracy);
+    integ.initialize(0.0, x);
+    record(0.0, x);
+    double xi[kStateSize];
+    try {
+        for (long k = 1; k <= n; ++k) {
+            const double t = k * o.output_step;
+            while (integ.time() < t) integ.step();
+            integ.interpolate(t, xi);
+            record(t, xi);
+        }
+    } catch (const std::exception& e) {
+        std::ostringstream os;
+        os << e.what() << " (t = " << integ.time() << " s)";
+        r.failure = os.str();
+    }
+    r.steps = integ.steps();
+    r.step_attempts = integ.attempts();
+    r.rhs_evaluations = integ.evaluations();
+    return r;
+}
+
+}  // namespace
+
 SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller> controller,
                           const SimulationOptions& o) {
     validate(o);
+    if (!controller) throw std::invalid_argument("simulate needs a controller");
+    if (o.integrator == "dopri5") return simulateStandalone(p, std::move(controller), o);
     MultibodySystem system;
     SimbodyMatterSubsystem matter(system);
     GeneralForceSubsystem forces(system);

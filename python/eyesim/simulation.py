@@ -12,7 +12,7 @@ from .controllers import as_controller
 from .model import Model
 from .results import Result, from_core
 
-INTEGRATORS = ("rk-merson", "rk3", "rk-feldberg", "cpodes")
+INTEGRATORS = ("rk-merson", "rk3", "rk-feldberg", "cpodes", "dopri5")
 
 
 class SimulationError(RuntimeError):

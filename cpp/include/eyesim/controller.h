@@ -15,13 +15,23 @@ class EyePlant;
 
 using Excitations = std::array<double, kNumMuscles>;
 
+/// What a controller sees: time and the globe's coordinates and speeds, and,
+/// when the plant runs inside a Simbody system, that system's state and the
+/// plant (for sensors elsewhere in a larger model, e.g. a head's velocity).
+struct ControlInput {
+    double time = 0;
+    SimTK::Vec3 q{0.0};  ///< rad (add_abd, sup_inf, inc_exc)
+    SimTK::Vec3 u{0.0};  ///< rad/s
+    const SimTK::State* state = nullptr;  ///< null on the standalone fast path
+    const EyePlant* eye = nullptr;
+};
+
 class Controller {
 public:
     virtual ~Controller() = default;
-    /// The six excitations at this state (time, q and u realized). Values
-    /// outside [0, 1] are clamped by the muscles.
-    virtual void computeExcitations(const SimTK::State& state, const EyePlant& eye,
-                                    Excitations& out) const = 0;
+    /// The six excitations (LR, MR, SR, IR, SO, IO). Values outside [0, 1] are
+    /// clamped by the muscles.
+    virtual void computeExcitations(const ControlInput& in, Excitations& out) const = 0;
     /// The gaze the controller is tracking at time t (rad, rad/s), if any.
     virtual bool desired(double /*t*/, SimTK::Vec3& /*q*/, SimTK::Vec3& /*qdot*/) const {
         return false;
@@ -32,9 +42,7 @@ public:
 class ConstantExcitation : public Controller {
 public:
     explicit ConstantExcitation(const Excitations& e) : e_(e) {}
-    void computeExcitations(const SimTK::State&, const EyePlant&, Excitations& out) const override {
-        out = e_;
-    }
+    void computeExcitations(const ControlInput&, Excitations& out) const override { out = e_; }
 
 private:
     Excitations e_;
@@ -71,7 +79,7 @@ class FixationController : public Controller {
 public:
     FixationController(double horizontal, double vertical, double velocity, double onset,
                        const PDGains& gains = PDGains());
-    void computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const override;
+    void computeExcitations(const ControlInput& in, Excitations& out) const override;
     bool desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const override;
     const PDGains& gains() const { return gains_; }
 
@@ -91,7 +99,7 @@ public:
         double vertical;    ///< rad (sup_inf)
     };
     GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains = PDGains());
-    void computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const override;
+    void computeExcitations(const ControlInput& in, Excitations& out) const override;
     bool desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const override;
 
 private:
@@ -105,7 +113,7 @@ class PrescribedExcitation : public Controller {
 public:
     /// time strictly increasing; values row-major (time.size() x 6).
     PrescribedExcitation(std::vector<double> time, std::vector<double> values);
-    void computeExcitations(const SimTK::State& s, const EyePlant& eye, Excitations& out) const override;
+    void computeExcitations(const ControlInput& in, Excitations& out) const override;
     void at(double t, Excitations& out) const;
 
 private:

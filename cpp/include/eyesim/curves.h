@@ -32,8 +32,10 @@ private:
     // Finds the section and its parameter t with x(t) = x, for x inside the domain.
     void locate(double x, int& section, double& t) const;
 
+    static constexpr int kTableSize = 32;  // t(x) samples per section: Newton then needs 1-2 steps
     std::vector<Poly> xpoly_, ypoly_;
-    std::vector<double> section_begin_;
+    std::vector<std::array<double, kTableSize + 1>> ttable_;
+    std::vector<double> section_begin_, section_end_;
     double x_begin_ = 0, x_end_ = 0, y_begin_ = 0, y_end_ = 0;
     double slope_begin_ = 0, slope_end_ = 0;
 };

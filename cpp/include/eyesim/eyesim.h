@@ -3,7 +3,9 @@
 
 #include "eyesim/controller.h"
 #include "eyesim/curves.h"
+#include "eyesim/dynamics.h"
 #include "eyesim/geodesic.h"
+#include "eyesim/integrator.h"
 #include "eyesim/muscle.h"
 #include "eyesim/parameters.h"
 #include "eyesim/plant.h"

@@ -26,6 +26,25 @@ struct PathGeometry {
     SimTK::Vec3 pulley_direction{0.0};
 };
 
+/// What a muscle's path depends on that does not change as the globe turns:
+/// the fixed origin and pulley, the sphere, and the insertion's distance from
+/// the centre (a rotation about the centre keeps it).
+struct PathConstants {
+    PathConstants() = default;
+    PathConstants(const SimTK::Vec3& origin, const SimTK::Vec3& pulley, double insertion_radius,
+                  double sphere_radius, WrapArc rule);
+    SimTK::Vec3 pulley{0.0}, pulley_unit{0.0};
+    double radius = 0, first = 0;                      // sphere radius, |pulley - origin|
+    double pulley_distance = 0, insertion_distance = 0;
+    double cos_p = 0, sin_p = 0, cos_i = 0, sin_i = 0;  // tangent-cone half-angles
+    double half_angles = 0;                            // their sum
+    double tangent_p = 0, tangent_i = 0;               // tangent segment lengths
+    WrapArc rule = WrapArc::Geodesic;
+};
+
+/// The path for an insertion at `insertion` (same frame as the constants).
+PathGeometry musclePath(const PathConstants& c, const SimTK::Vec3& insertion);
+
 /// Length of an arc of `angle` radians on a sphere of `radius`, by `rule`.
 double arcLength(double radius, double angle, WrapArc rule);
 

@@ -15,7 +15,9 @@ struct SimulationOptions {
     double duration = 1.0;      ///< s
     double output_step = 1e-3;  ///< s; outputs at exact multiples
     double accuracy = 1e-6;     ///< integrator relative accuracy
-    std::string integrator = "rk-merson";  ///< rk-merson, rk3, rk-feldberg, cpodes
+    /// rk-merson, rk3, rk-feldberg, cpodes: Simbody's integrators on the EyePlant;
+    /// dopri5: the standalone closed-form plant with Dormand-Prince 5(4).
+    std::string integrator = "rk-merson";
     SimTK::Vec3 initial_q{0.0};  ///< rad
     SimTK::Vec3 initial_u{0.0};  ///< rad/s
     /// Initial activations; NaN entries take the equilibrium a = clamp(u(0)).
