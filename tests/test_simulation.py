@@ -243,7 +243,7 @@ def test_standalone_fast_path_equals_simbody(model):
     fast = eyesim.simulate(model, c, duration_s=0.6, accuracy=1e-10, integrator="dopri5")
     assert np.abs(fast.q - simbody.q).max() < 3e-8  # both integrators at 1e-10
     assert np.abs(fast.u - simbody.u).max() < 2e-5  # rad/s, of up to 10 rad/s
-    np.testing.assert_allclose(fast.force, simbody.force, atol=1e-8)
+    np.testing.assert_allclose(fast.force, simbody.force, rtol=1e-5, atol=2e-6)  # N, through fV(u)
     np.testing.assert_allclose(fast.path_length, simbody.path_length, atol=1e-14)
     np.testing.assert_allclose(fast.tissue_torque, simbody.tissue_torque, atol=1e-10)
 
