@@ -6,6 +6,7 @@ Coordinates: add_abd (+ adduction), sup_inf (+ elevation), inc_exc
 (+ excyclotorsion for this right eye). Muscles: LR, MR, SR, IR, SO, IO.
 """
 
+from .batch import BatchError, simulate_many
 from .controllers import (
     CallbackController,
     ConstantExcitation,
@@ -36,7 +37,7 @@ from .statics import Fixation, static_fixation
 __version__ = "0.1.0"
 
 __all__ = [
-    "CallbackController", "Fixation", "ModelError", "load_osim", "GazePlan", "PrescribedExcitation", "static_fixation",
+    "BatchError", "simulate_many", "CallbackController", "Fixation", "ModelError", "load_osim", "GazePlan", "PrescribedExcitation", "static_fixation",
     "COORDINATE_NAMES", "MUSCLE_NAMES", "ActiveForceLength", "ConstantExcitation", "Controller",
     "Curve", "FixationController", "ForceVelocity", "Globe", "Model", "Muscle", "MuscleCurves",
     "PassiveForceLength", "Result", "SimulationError", "Tissue", "simulate",

@@ -1,0 +1,122 @@
+"""Many simulations at once: a thread pool on this machine (the C++ runs with
+the GIL released), or any concurrent.futures.Executor, e.g. a Dask cluster's
+``client.get_executor()`` or a process pool, to spread a sweep over machines."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from concurrent.futures import Executor, Future, ThreadPoolExecutor, as_completed
+from typing import Any, Sequence
+
+from .controllers import as_controller
+from .model import Model
+from .results import Result
+from .simulation import simulate
+
+
+class BatchError(RuntimeError):
+    """Some runs of a batch failed. ``results`` holds every run in input order
+    (None where it failed); ``failures`` is a list of (index, model,
+    controller, exception)."""
+
+    def __init__(self, results: list[Result | None], failures: list[tuple[int, Model, Any, BaseException]]) -> None:
+        lines = [f"{len(failures)} of {len(results)} runs failed:"]
+        for i, _m, c, e in failures[:10]:
+            lines.append(f"  run {i} ({c!r}): {type(e).__name__}: {e}")
+        if len(failures) > 10:
+            lines.append(f"  ... and {len(failures) - 10} more")
+        super().__init__("\n".join(lines))
+        self.results = results
+        self.failures = failures
+
+
+def _run(model: Model, controller: Any, duration_s: float, options: dict[str, Any]) -> Result:
+    return simulate(model, controller, duration_s=duration_s, **options)
+
+
+def simulate_many(
+    model: Model | Sequence[Model],
+    controllers: Sequence[Any],
+    duration_s: float = 1.0,
+    workers: int | None = None,
+    executor: Executor | None = None,
+    progress: bool = False,
+    **simulate_options: Any,
+) -> list[Result]:
+    """Run ``simulate`` for every controller (with one model, or one model per
+    controller for parameter sweeps) and return the Results in input order.
+
+    ``workers`` threads (default: the number of cores) run here; pass
+    ``executor`` to use another pool instead. A failed run does not lose the
+    others: after all finish, a :class:`BatchError` reports each failure with
+    its index and inputs and carries the finished results."""
+    ctrls = [as_controller(c) for c in controllers]
+    if isinstance(model, Model):
+        models = [model] * len(ctrls)
+    else:
+        models = list(model)
+        if not all(isinstance(m, Model) for m in models):
+            raise TypeError("model must be an eyesim.Model or a sequence of them")
+        if len(models) != len(ctrls):
+            raise ValueError(f"got {len(models)} models for {len(ctrls)} controllers; give one model or one per controller")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers must be a whole number >= 1, not {workers!r}")
+    if executor is not None and not isinstance(executor, Executor):
+        raise TypeError(f"executor must be a concurrent.futures.Executor, not {type(executor).__name__}")
+    if not ctrls:
+        return []
+    own = executor is None
+    pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    results: list[Result | None] = [None] * len(ctrls)
+    failures: list[tuple[int, Model, Any, BaseException]] = []
+    bar = _Progress(len(ctrls)) if progress else None
+    try:
+        futures: dict[Future, int] = {}
+        for i, (m, c) in enumerate(zip(models, ctrls)):
+            futures[pool.submit(_run, m, c, duration_s, simulate_options)] = i
+        for f in as_completed(futures):
+            i = futures[f]
+            try:
+                results[i] = f.result()
+            except Exception as exc:  # kept, reported with its inputs below
+                failures.append((i, models[i], ctrls[i], exc))
+            if bar:
+                bar.update()
+    finally:
+        if bar:
+            bar.close()
+        if own:
+            pool.shutdown(wait=True)
+    if failures:
+        failures.sort(key=lambda x: x[0])
+        raise BatchError(results, failures)
+    return results  # type: ignore[return-value]
+
+
+class _Progress:
+    """tqdm when it is installed; otherwise a plain line on stderr."""
+
+    def __init__(self, total: int) -> None:
+        self.total, self.done, self.start = total, 0, time.perf_counter()
+        try:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="run")
+        except ImportError:
+            self.bar = None
+
+    def update(self) -> None:
+        self.done += 1
+        if self.bar is not None:
+            self.bar.update(1)
+        else:
+            rate = self.done / max(time.perf_counter() - self.start, 1e-9)
+            print(f"\r{self.done}/{self.total} runs, {rate:.1f} runs/s", end="", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        else:
+            print(file=sys.stderr)
