@@ -1,9 +1,11 @@
 #include "bindings.h"
 
+#include <chrono>
 #include <cmath>
 
 #include "callback.h"
 #include "eyesim/controller.h"
+#include "eyesim/dynamics.h"
 #include "eyesim/simulation.h"
 #include "eyesim/statics.h"
 
@@ -86,6 +88,28 @@ void bindSimulation(py::module_& m) {
         out["lengthening_speed"] = py::array_t<double>(kNumMuscles, e.lengthening_speed.data());
         return out;
     });
+
+    m.def("time_derivatives", [](const Parameters& p, std::shared_ptr<const Controller> c, long n) {
+        // Wall time of one right-hand-side evaluation of the closed-form plant
+        // (for bench/kernels.py; measured in C++ so Python's overhead is not in it).
+        if (!c) throw std::invalid_argument("controller must not be None");
+        if (n < 1 || n > 100000000) throw std::invalid_argument("n must be in [1, 1e8]");
+        const PlantModel model(p);
+        double x[kStateSize] = {0.1, -0.05, 0.02, 1.0, -0.5, 0.2, 0.1, 0.2, 0.1, 0.05, 0.02, 0.03};
+        double xd[kStateSize];
+        double sink = 0;
+        py::gil_scoped_release release;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (long k = 0; k < n; ++k) {
+            x[0] = 0.1 + 1e-9 * static_cast<double>(k % 7);  // defeat hoisting
+            plantDerivatives(model, *c, 0.3, x, xd);
+            sink += xd[3];
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        volatile double keep = sink;
+        (void)keep;
+        return std::chrono::duration<double>(t1 - t0).count() / static_cast<double>(n);
+    }, py::arg("parameters"), py::arg("controller"), py::arg("n"));
 
     m.def("static_fixation", [](const Parameters& p, const std::array<double, 3>& q) {
         const StaticFixation f = staticFixation(p, toVec3(q));
