@@ -39,12 +39,39 @@ add_library(eyesim STATIC
   cpp/src/integrator.cpp
   cpp/src/simulation.cpp)
 add_library(eyesim::eyesim ALIAS eyesim)
+# Where things go: a plain `cmake --install` uses the GNU layout; the wheel puts
+# the C++ package inside the Python package (eyesim.get_cmake_dir()).
+if(DEFINED SKBUILD)
+  set(EYESIM_INSTALL_LIBDIR eyesim/lib)
+  set(EYESIM_INSTALL_INCLUDEDIR eyesim/include)
+else()
+  set(EYESIM_INSTALL_LIBDIR ${CMAKE_INSTALL_LIBDIR})
+  set(EYESIM_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+set(EYESIM_INSTALL_CMAKEDIR ${EYESIM_INSTALL_LIBDIR}/cmake/eyesim)
+
 target_include_directories(eyesim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${EYESIM_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eyesim PUBLIC SimTKsimbody SimTKmath SimTKcommon)
 target_compile_options(eyesim PRIVATE -Wall -Wextra)
-set_target_properties(eyesim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Consumers too must not define NDEBUG against Debian's Simbody (see above).
+target_compile_options(eyesim PUBLIC -UNDEBUG)
+set_target_properties(eyesim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME eyesim)
+
+include(CMakePackageConfigHelpers)
+install(TARGETS eyesim EXPORT eyesimTargets
+  ARCHIVE DESTINATION ${EYESIM_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${EYESIM_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${EYESIM_INSTALL_INCLUDEDIR})
+install(DIRECTORY cpp/include/eyesim DESTINATION ${EYESIM_INSTALL_INCLUDEDIR})
+install(EXPORT eyesimTargets NAMESPACE eyesim:: DESTINATION ${EYESIM_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/eyesimConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/eyesimConfig.cmake
+  INSTALL_DESTINATION ${EYESIM_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/eyesimConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eyesimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/eyesimConfigVersion.cmake
+  DESTINATION ${EYESIM_INSTALL_CMAKEDIR})
 
 if(EYESIM_BUILD_PYTHON)
   find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)

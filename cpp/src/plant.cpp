@@ -227,6 +227,12 @@ void EyePlant::setActivation(State& s, int i, double a) const {
     if (!(a >= 0 && a <= 1)) throw std::invalid_argument("activation must be in [0, 1]");
     impl_->forces->updZ(s)[impl_->z0 + i] = a;
 }
+void EyePlant::setActivationsToEquilibrium(State& s) const {
+    Excitations e;
+    impl_->excitations(s, *this, e);  // already clamped to [0, 1]
+    for (int i = 0; i < kNumMuscles; ++i) setActivation(s, i, e[i]);
+}
+
 void EyePlant::setExcitations(State& s, const Excitations& e) const {
     Vector& v = Value<Vector>::updDowncast(impl_->forces->updDiscreteVariable(s, impl_->excitationVar));
     for (int i = 0; i < kNumMuscles; ++i) {

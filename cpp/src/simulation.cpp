@@ -143,11 +143,9 @@ SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller>
     eye.setSpeeds(state, o.initial_u);
     // Start the activations at equilibrium with the starting excitations, so
     // that an eye meant to hold still does not jerk while they rise from 0.
-    system.realize(state, Stage::Dynamics);
-    Excitations u0;
-    for (int i = 0; i < kNumMuscles; ++i) u0[i] = eye.excitation(state, i);
+    eye.setActivationsToEquilibrium(state);
     for (int i = 0; i < kNumMuscles; ++i)
-        eye.setActivation(state, i, std::isnan(o.initial_activation[i]) ? u0[i] : o.initial_activation[i]);
+        if (!std::isnan(o.initial_activation[i])) eye.setActivation(state, i, o.initial_activation[i]);
 
     std::unique_ptr<Integrator> integ = makeIntegrator(o.integrator, system);
     integ->setAccuracy(o.accuracy);

@@ -36,8 +36,23 @@ from .statics import Fixation, static_fixation
 
 __version__ = "0.1.0"
 
+
+def get_cmake_dir() -> str:
+    """The folder of the installed C++ package's eyesimConfig.cmake, for
+    ``cmake -Deyesim_DIR=...`` (as ``pybind11.get_cmake_dir()``)."""
+    from pathlib import Path
+
+    from . import _core
+
+    # beside the compiled extension (also in an editable install, where the
+    # Python sources live elsewhere)
+    d = Path(_core.__file__).resolve().parent / "lib" / "cmake" / "eyesim"
+    if not (d / "eyesimConfig.cmake").is_file():
+        raise FileNotFoundError(f"the C++ package is not installed beside this eyesim ({d})")
+    return str(d)
+
 __all__ = [
-    "BatchError", "simulate_many", "CallbackController", "Fixation", "ModelError", "load_osim", "GazePlan", "PrescribedExcitation", "static_fixation",
+    "get_cmake_dir", "BatchError", "simulate_many", "CallbackController", "Fixation", "ModelError", "load_osim", "GazePlan", "PrescribedExcitation", "static_fixation",
     "COORDINATE_NAMES", "MUSCLE_NAMES", "ActiveForceLength", "ConstantExcitation", "Controller",
     "Curve", "FixationController", "ForceVelocity", "Globe", "Model", "Muscle", "MuscleCurves",
     "PassiveForceLength", "Result", "SimulationError", "Tissue", "simulate",

@@ -44,6 +44,10 @@ public:
 
     double activation(const SimTK::State& s, int i) const;
     void setActivation(SimTK::State& s, int i, double a) const;
+    /// Sets every activation to its equilibrium with the excitation the
+    /// controller (or the stored excitations) gives at this state, a = u: the
+    /// start that does not make an eye meant to hold still jerk.
+    void setActivationsToEquilibrium(SimTK::State& s) const;
     /// Excitations used when no controller is attached.
     void setExcitations(SimTK::State& s, const Excitations& e) const;
 

@@ -1,0 +1,82 @@
+"""The C++ package: examples built against the installed package in their own
+CMake project (from the pip-installed package and from a plain cmake --install
+prefix), run, and checked against the Python API."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from importlib.metadata import entry_points
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import eyesim
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples" / "cpp"
+GENERATOR = ["-G", "Ninja"] if shutil.which("ninja") else []
+
+
+def _build_examples(build: Path, **defs: str) -> Path:
+    args = ["cmake", "-S", str(EXAMPLES), "-B", str(build), *GENERATOR] + [f"-D{k}={v}" for k, v in defs.items()]
+    subprocess.run(args, check=True, capture_output=True, text=True)
+    subprocess.run(["cmake", "--build", str(build), "-j2"], check=True, capture_output=True, text=True)
+    return build
+
+
+@pytest.fixture(scope="module")
+def examples(tmp_path_factory) -> Path:
+    return _build_examples(tmp_path_factory.mktemp("examples"), eyesim_DIR=eyesim.get_cmake_dir())
+
+
+def _run(exe: Path, *args: str) -> str:
+    return subprocess.run([str(exe), *args], check=True, capture_output=True, text=True, timeout=120).stdout
+
+
+def test_saccade_example_equals_python(examples):
+    out = _run(examples / "saccade", "-15", "5", "600")
+    final = out.strip().splitlines()[-1].split()
+    q = np.array([float(x) for x in final[1:4]])
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(-15, 5, velocity_deg_s=600))
+    np.testing.assert_allclose(q, r.q[-1], atol=1e-9)
+    assert float(final[5]) == pytest.approx(r.force[-1, 0], abs=1e-8)
+    assert float(final[7]) == pytest.approx(r.path_length[-1, 0], abs=1e-9)  # printed to 9 decimals
+
+
+def _vor(examples, *args):
+    words = _run(examples / "head_vor", *args).split()
+    return dict(zip(words[::2], map(float, words[1::2])))
+
+
+def test_vor_example_with_a_still_head_equals_python(examples):
+    still = _vor(examples, "0", "1")
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(0, 0), duration_s=2.0)
+    assert still["max_eye_in_head_deg"] == pytest.approx(np.degrees(np.abs(r.q[:, 0]).max()), abs=1e-6)
+
+
+def test_vor_keeps_the_gaze_on_target(examples):
+    moving = _vor(examples, "10", "1")
+    assert moving["max_gaze_error_deg"] < 0.5  # the head turns +-10 deg at 1 Hz
+    assert moving["max_eye_in_head_deg"] > 9.0
+
+
+def test_plain_cmake_install_prefix(tmp_path):
+    build, prefix = tmp_path / "core", tmp_path / "prefix"
+    subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), *GENERATOR, "-DEYESIM_BUILD_PYTHON=OFF"],
+                   check=True, capture_output=True, text=True)
+    subprocess.run(["cmake", "--build", str(build), "-j2"], check=True, capture_output=True, text=True)
+    subprocess.run(["cmake", "--install", str(build), "--prefix", str(prefix)], check=True, capture_output=True, text=True)
+    assert (prefix / "include" / "eyesim" / "eyesim.h").is_file()
+    ex = _build_examples(tmp_path / "examples", CMAKE_PREFIX_PATH=str(prefix))
+    final = _run(ex / "saccade").strip().splitlines()[-1].split()
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(-15, 0))
+    np.testing.assert_allclose([float(x) for x in final[1:4]], r.q[-1], atol=1e-9)
+
+
+def test_cmake_prefix_entry_point():
+    """A downstream scikit-build-core project finds the package with no settings."""
+    eps = [e for e in entry_points(group="cmake.prefix") if e.name == "eyesim"]
+    assert eps, "no cmake.prefix entry point named eyesim"
+    assert Path(eyesim.get_cmake_dir(), "eyesimConfig.cmake").is_file()
