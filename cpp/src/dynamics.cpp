@@ -20,17 +20,21 @@ PlantModel::PlantModel(const Parameters& p) : parameters(p), inertia(p.globe.mom
     }
 }
 
+void checkSingularity(double sup_inf, double t) {
+    if (std::abs(sup_inf) < kSingularSupInf) return;
+    std::ostringstream os;
+    os << "the globe reached sup_inf = " << sup_inf * 180 / SimTK::Pi << " deg at t = " << t
+       << " s, within 1 deg of the mobilizer's singularity at +-90 deg";
+    throw std::domain_error(os.str());
+}
+
 void plantDerivatives(const PlantModel& m, const Controller& c, double t, const double* x, double* xdot,
                       PlantOutputs* out) {
     const Parameters& p = m.parameters;
     const Vec3 q(x[0], x[1], x[2]), u(x[3], x[4], x[5]);
     const double c0 = std::cos(q[0]), s0 = std::sin(q[0]);
     const double c1 = std::cos(q[1]), s1 = std::sin(q[1]);
-    if (std::abs(c1) < 1e-9) {
-        std::ostringstream os;
-        os << "the globe reached the mobilizer's singularity (sup_inf = " << q[1] << " rad, |cos| < 1e-9) at t = " << t << " s";
-        throw std::domain_error(os.str());
-    }
+    checkSingularity(q[1], t);
     // w = J u with columns y, Ry(q0) z, Ry(q0) Rz(q1) x (see angularVelocityJacobian)
     SimTK::Mat33 J;
     J.col(0) = Vec3(0, 1, 0);

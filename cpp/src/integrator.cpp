@@ -61,37 +61,53 @@ void Dopri5::initialize(double t0, const double* x0) {
     std::fill(r5_.begin(), r5_.end(), 0.0);
 }
 
+void Dopri5::stages(double h) {
+    const double* x = x_.data();
+    for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * a21 * k1_[i];
+    f_(t_ + c2 * h, tmp_.data(), k2_.data());
+    for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * (a31 * k1_[i] + a32 * k2_[i]);
+    f_(t_ + c3 * h, tmp_.data(), k3_.data());
+    for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * (a41 * k1_[i] + a42 * k2_[i] + a43 * k3_[i]);
+    f_(t_ + c4 * h, tmp_.data(), k4_.data());
+    for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * (a51 * k1_[i] + a52 * k2_[i] + a53 * k3_[i] + a54 * k4_[i]);
+    f_(t_ + c5 * h, tmp_.data(), k5_.data());
+    for (int i = 0; i < n_; ++i)
+        tmp_[i] = x[i] + h * (a61 * k1_[i] + a62 * k2_[i] + a63 * k3_[i] + a64 * k4_[i] + a65 * k5_[i]);
+    f_(t_ + h, tmp_.data(), k6_.data());
+    for (int i = 0; i < n_; ++i)
+        xNew_[i] = x[i] + h * (a71 * k1_[i] + a73 * k3_[i] + a74 * k4_[i] + a75 * k5_[i] + a76 * k6_[i]);
+    f_(t_ + h, xNew_.data(), k7_.data());
+    evals_ += 6;
+    for (int i = 0; i < n_; ++i)
+        err_[i] = h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] + e7 * k7_[i]);
+}
+
 void Dopri5::step() {
     bool rejected = false;
     for (;;) {
         const double h = h_;
         if (!(h > 1e-14 * std::max(1.0, std::abs(t_)))) {
             std::ostringstream os;
-            os << "step size underflow at t = " << t_ << " s (the accuracy cannot be met)";
+            os << "step size underflow at t = " << t_ << " s ("
+               << (lastDomainError_.empty() ? std::string("the accuracy cannot be met") : lastDomainError_) << ")";
             throw std::runtime_error(os.str());
         }
         ++attempts_;
-        const double* x = x_.data();
-        for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * a21 * k1_[i];
-        f_(t_ + c2 * h, tmp_.data(), k2_.data());
-        for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * (a31 * k1_[i] + a32 * k2_[i]);
-        f_(t_ + c3 * h, tmp_.data(), k3_.data());
-        for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * (a41 * k1_[i] + a42 * k2_[i] + a43 * k3_[i]);
-        f_(t_ + c4 * h, tmp_.data(), k4_.data());
-        for (int i = 0; i < n_; ++i) tmp_[i] = x[i] + h * (a51 * k1_[i] + a52 * k2_[i] + a53 * k3_[i] + a54 * k4_[i]);
-        f_(t_ + c5 * h, tmp_.data(), k5_.data());
-        for (int i = 0; i < n_; ++i)
-            tmp_[i] = x[i] + h * (a61 * k1_[i] + a62 * k2_[i] + a63 * k3_[i] + a64 * k4_[i] + a65 * k5_[i]);
-        f_(t_ + h, tmp_.data(), k6_.data());
-        for (int i = 0; i < n_; ++i)
-            xNew_[i] = x[i] + h * (a71 * k1_[i] + a73 * k3_[i] + a74 * k4_[i] + a75 * k5_[i] + a76 * k6_[i]);
-        f_(t_ + h, xNew_.data(), k7_.data());
-        evals_ += 6;
-        for (int i = 0; i < n_; ++i)
-            err_[i] = h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] + e7 * k7_[i]);
+        try {
+            stages(h);
+        } catch (const std::domain_error& e) {
+            // a trial stage left the model's domain (e.g. near the mobilizer's
+            // singularity): reject the step and retry shorter, as Simbody does
+            lastDomainError_ = e.what();
+            rejected = true;
+            h_ = 0.25 * h;
+            if (!(h_ > 1e-14 * std::max(1.0, std::abs(t_)))) throw;
+            continue;
+        }
         double err = norm(err_, x_, xNew_);
         if (!std::isfinite(err)) err = 1e10;  // a non-finite trial state: shrink and retry
         if (err <= 1.0) {
+            const double* x = x_.data();
             for (int i = 0; i < n_; ++i) {
                 if (!std::isfinite(xNew_[i])) throw std::runtime_error("the state became non-finite");
                 const double dy = xNew_[i] - x[i];

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "eyesim/dynamics.h"
 #include "eyesim/tissue.h"
 
 namespace eyesim {
@@ -137,6 +138,7 @@ public:
 
     void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
         const EyePlant::Impl& d = *impl_;
+        checkSingularity(d.globe.getOneQ(s, 1), s.getTime());
         auto& c = Value<EyePlant::Impl::Cache>::updDowncast(d.forces->updCacheEntry(s, d.cacheIndex));
         d.compute(s, eye_, c);
         d.forces->markCacheValueRealized(s, d.cacheIndex);

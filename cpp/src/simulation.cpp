@@ -151,6 +151,9 @@ SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller>
     integ->setAccuracy(o.accuracy);
     integ->setAllowInterpolation(false);
     integ->setProjectEveryStep(false);
+    // a trial step outside the model (near the mobilizer singularity) throws and
+    // Simbody retries shorter; without a floor it would retry for ever
+    integ->setMinimumStepSize(1e-11);
     integ->initialize(state);
 
     const long n = static_cast<long>(std::floor(o.duration / o.output_step + 1e-9));

@@ -39,5 +39,11 @@ def static_fixation(model: Model, horizontal_deg: float, vertical_deg: float, to
     q = tuple(math.radians(finite_number(v, n, low=-90, high=90, low_open=True, high_open=True))
               for v, n in ((horizontal_deg, "horizontal_deg"), (vertical_deg, "vertical_deg"),
                            (torsion_deg, "torsion_deg")))
+    for k, (lo, hi) in enumerate(model.coordinate_ranges):
+        if not lo <= q[k] <= hi:
+            import warnings
+
+            warnings.warn(f"{model.coordinate_names[k]} = {math.degrees(q[k]):.1f} deg is beyond the model's range "
+                          f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg", UserWarning, stacklevel=2)
     d = _core.static_fixation(model._parameters, q)
     return Fixation(q=np.array(q), activation=d["activation"], force=d["force"], residual=d["residual"])

@@ -33,10 +33,16 @@ struct PlantOutputs {
     SimTK::Vec3 tissue_torque{0.0};  ///< N m on each coordinate
 };
 
+/// |sup_inf| (rad) beyond which both paths refuse to go on: 89 deg, 1 deg short
+/// of the three-angle mobilizer's singularity (gimbal lock).
+constexpr double kSingularSupInf = 89.0 * 3.14159265358979323846 / 180.0;
+/// Throws std::domain_error naming the angle and time once |sup_inf| >= kSingularSupInf.
+void checkSingularity(double sup_inf, double t);
+
 /// xdot = f(t, x). The globe is an isotropic sphere about its centre, so
 /// Euler's equations are I wdot = tau (no gyroscopic term), with w = J(q) u:
 /// udot = J^-1 (tau / I - Jdot u). Throws std::domain_error at the
-/// mobilizer's singularity (|sup_inf| = 90 deg).
+/// mobilizer's singularity (see checkSingularity).
 void plantDerivatives(const PlantModel& m, const Controller& c, double t, const double* x, double* xdot,
                       PlantOutputs* out = nullptr);
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace eyesim {
@@ -30,6 +31,7 @@ public:
     long evaluations() const { return evals_; }
 
 private:
+    void stages(double h);  // the six new stages of a trial step of size h
     double norm(const std::vector<double>& e, const std::vector<double>& a, const std::vector<double>& b) const;
     int n_;
     Rhs f_;
@@ -38,6 +40,7 @@ private:
     std::vector<double> x_, xNew_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, err_;
     std::vector<double> r1_, r2_, r3_, r4_, r5_;  // dense-output coefficients of the last step
     long steps_ = 0, attempts_ = 0, evals_ = 0;
+    std::string lastDomainError_;
 };
 
 }  // namespace eyesim
