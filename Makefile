@@ -7,7 +7,7 @@ DEBS := libsimbody-dev libeigen3-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find cpp python -type f) CMakeLists.txt pyproject.toml
 
-.PHONY: demo test debs cpp-test clean
+.PHONY: demo test debs cpp-test sanitize clean
 
 debs:
 	@dpkg -s $(DEBS) >/dev/null 2>&1 || { $(SUDO) apt-get update -qq && \
@@ -29,8 +29,18 @@ build/cpp/eyesim_tests: $(SOURCES) | debs
 cpp-test: build/cpp/eyesim_tests
 	cd build/cpp && ctest --output-on-failure
 
-test: $(VENV)/.installed cpp-test
-	cd tests && ../$(PY) -m pytest -q ..
+# the C++ tests (they include short simulations on both engines) under
+# AddressSanitizer + UndefinedBehaviorSanitizer, leaks included
+build/asan/eyesim_tests: $(SOURCES) | debs
+	cmake -S . -B build/asan -DEYESIM_BUILD_TESTS=ON -DEYESIM_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=Debug \
+	  -DCMAKE_CXX_FLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" >/dev/null
+	cmake --build build/asan -j2
+
+sanitize: build/asan/eyesim_tests
+	cd build/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure
+
+test: $(VENV)/.installed cpp-test sanitize
+	$(PY) -m pytest -q
 
 clean:
 	rm -rf build out $(VENV)

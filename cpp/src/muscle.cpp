@@ -12,6 +12,8 @@ MuscleCurves MuscleCurves::build(const MuscleParameters& p) {
 
 FiberState fiberState(const MuscleParameters& p, const MuscleCurves& c, double path_length,
                       double lengthening_speed, double activation) {
+    // as OpenSim's clampActivation: the integrator may overshoot 0 or 1 by its error
+    activation = std::min(1.0, std::max(0.0, activation));
     FiberState s;
     s.fiber_length = path_length - p.tendon_slack_length;
     s.fiber_velocity = lengthening_speed;

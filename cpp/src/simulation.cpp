@@ -30,6 +30,9 @@ void validate(const SimulationOptions& o) {
 
 namespace {
 
+// Activations are reported as the muscles use them (see fiberState).
+double clampActivation(double a) { return std::min(1.0, std::max(0.0, a)); }
+
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const MultibodySystem& system) {
     if (name == "rk3") return std::make_unique<RungeKutta3Integrator>(system);
     if (name == "rk-feldberg") return std::make_unique<RungeKuttaFeldbergIntegrator>(system);
@@ -46,7 +49,7 @@ void record(const EyePlant& eye, const State& s, const Controller* c, Simulation
     }
     for (int i = 0; i < kNumMuscles; ++i) {
         const FiberState f = eye.fiber(s, i);
-        r.activation.push_back(eye.activation(s, i));
+        r.activation.push_back(clampActivation(eye.activation(s, i)));
         r.excitation.push_back(eye.excitation(s, i));
         r.force.push_back(f.tension);
         r.fiber_length.push_back(f.fiber_length);
@@ -90,7 +93,7 @@ SimulationResult simulateStandalone(const Parameters& p, std::shared_ptr<const C
             r.tissue_torque.push_back(out.tissue_torque[k]);
         }
         for (int i = 0; i < kNumMuscles; ++i) {
-            r.activation.push_back(s[6 + i]);
+            r.activation.push_back(clampActivation(s[6 + i]));
             r.excitation.push_back(out.excitation[i]);
             r.force.push_back(out.fiber[i].tension);
             r.fiber_length.push_back(out.fiber[i].fiber_length);

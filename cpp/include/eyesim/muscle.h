@@ -28,7 +28,8 @@ struct FiberState {
     double tension = 0;          ///< N, active + passive
 };
 
-/// Fiber state and tension of a muscle from its path and activation.
+/// Fiber state and tension of a muscle from its path and activation (clamped
+/// to [0, 1] first, as OpenSim does: an integrator can overshoot by its error).
 FiberState fiberState(const MuscleParameters& p, const MuscleCurves& c, double path_length,
                       double lengthening_speed, double activation);
 
