@@ -255,3 +255,14 @@ def test_dense_output_is_accurate():
     coarse = eyesim.simulate(m, c, duration_s=0.2, output_step_s=1e-4, accuracy=1e-8, integrator="dopri5")
     fine = eyesim.simulate(m, c, duration_s=0.2, output_step_s=1e-4, accuracy=1e-12, integrator="dopri5")
     assert np.abs(coarse.q - fine.q).max() < 1e-7
+
+
+@pytest.mark.parametrize("tiny", [2.2250738585e-313, 1e-300, -5e-320])
+def test_tiny_targets_give_finite_trajectories(tiny):
+    """Found by the property tests: b = 2 v / |a| overflows for a denormal target."""
+    c = eyesim.FixationController(0, tiny, onset_s=0.02)
+    for t in (0.0, 0.02, 0.021, 1.0):
+        q, qd = c.desired(t)
+        assert np.all(np.isfinite(q)) and np.all(np.isfinite(qd))
+    r = eyesim.simulate(eyesim.Model.upat(), c, duration_s=0.05, integrator="dopri5")
+    assert np.all(np.isfinite(r.q))

@@ -18,10 +18,11 @@ void checkGains(const PDGains& g) {
 
 void SigmoidStep::evaluate(double t, double& theta, double& thetadot) const {
     if (amplitude == 0) { theta = thetadot = 0; return; }
+    // b overflows for a tiny amplitude: then the step is instant, not NaN
     const double b = 2 * velocity / std::abs(amplitude);
-    const double th = std::tanh(b * (t - onset));
+    const double th = (t == onset) ? 0.0 : std::tanh(b * (t - onset));
     theta = 0.5 * amplitude * (th + 1);
-    thetadot = 0.5 * amplitude * b * (1 - th * th);
+    thetadot = std::copysign(velocity, amplitude) * (1 - th * th);  // = a b / 2 (1 - th^2)
 }
 
 void splitExcitations(const SimTK::Vec3& e, Excitations& out) {
