@@ -25,41 +25,19 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import eyesim  # noqa: E402
 from _report import machine, table, update_readme  # noqa: E402
 from conftest import _opensim  # noqa: E402
-from opensim_reference import OSIM_MUSCLES, right_eye_model, run_zero_order_hold  # noqa: E402
+from opensim_reference import (prepare_open_loop, python_pd, right_eye_model, run_open_loop,  # noqa: E402
+                               run_zero_order_hold)
 
 KC = 34.5297e-4
 
 
-def opensim_open_loop(osim, t_tab, e_tab, accuracy, report_times=None):
-    m = right_eye_model(osim)
-    pc = osim.PrescribedController()
-    for i, name in enumerate(OSIM_MUSCLES):
-        pc.addActuator(m.getMuscles().get(name))
-        f = osim.PiecewiseLinearFunction()
-        for t, e in zip(t_tab, e_tab[:, i]):
-            f.addPoint(float(t), float(e))
-        pc.prescribeControlForActuator(name, f)
-    m.addController(pc)
-    s = m.initSystem()
-    for i, name in enumerate(OSIM_MUSCLES):
-        osim.Millard2012EquilibriumMuscle.safeDownCast(m.getMuscles().get(name)).setActivation(s, float(e_tab[0, i]))
-    mgr = osim.Manager(m)
-    mgr.setIntegratorMethod(osim.Manager.IntegratorMethod_RungeKuttaMerson)
-    mgr.setIntegratorAccuracy(accuracy)
-    s.setTime(0.0)
-    mgr.initialize(s)
-    cs = m.getCoordinateSet()
-    coords = ("r_eye_add_abd", "r_eye_sup_inf", "r_eye_inc_exc")
-    if report_times is None:
-        t0 = time.perf_counter()
-        s = mgr.integrate(1.0)
-        wall = time.perf_counter() - t0
-        return wall, mgr.getStatesTable().getNumRows() - 1
-    out = []
-    for t in report_times:
-        s = mgr.integrate(float(t))
-        out.append([cs.get(c).getValue(s) for c in coords])
-    return np.array(out)
+def opensim_open_loop(osim, t_tab, e_tab, accuracy):
+    """One timed integrate call over 1 s: (wall seconds, steps)."""
+    _, mgr, _ = prepare_open_loop(osim, right_eye_model(osim), t_tab, e_tab, accuracy)
+    t0 = time.perf_counter()
+    mgr.integrate(1.0)
+    wall = time.perf_counter() - t0
+    return wall, mgr.getStatesTable().getNumRows() - 1
 
 
 def main() -> None:
@@ -76,7 +54,7 @@ def main() -> None:
 
     rows = []
     for acc in (1e-6, 1e-3):
-        ref_q = opensim_open_loop(osim, t_tab, e_tab, acc, report)
+        ref_q = run_open_loop(osim, right_eye_model(osim), t_tab, e_tab, report, accuracy=acc)
         walls = {"opensim": [], "dopri5": [], "rk-merson": []}
         steps = {}
         dq = {}
@@ -106,16 +84,8 @@ def main() -> None:
         cl_rows.append((f"eyesim {integ}, continuous controller", w * 1e3))
     ours = eyesim.simulate(model, ctrl, integrator="dopri5")
 
-    def pd(t, q, u):
-        dq_, du_ = ctrl.desired(t)
-        e = np.array([50 * (dq_[0] - q[0]) + 1.5 * (du_[0] - u[0]), 50 * (dq_[1] - q[1]) + 1.5 * (du_[1] - u[1]),
-                      100 * (dq_[2] - q[2]) + 0.5 * (du_[2] - u[2])])
-        x = np.zeros(6)
-        x[0 if e[0] < 0 else 1], x[2 if e[1] > 0 else 3], x[4 if e[2] < 0 else 5] = abs(e[0]), abs(e[1]), abs(e[2])
-        return x
-
     t0 = time.perf_counter()
-    _, qs = run_zero_order_hold(osim, right_eye_model(osim), pd, 1.0, 1e-4, accuracy=1e-6, report_every=1e-3)
+    _, qs = run_zero_order_hold(osim, right_eye_model(osim), python_pd(ctrl), 1.0, 1e-4, accuracy=1e-6, report_every=1e-3)
     zoh = time.perf_counter() - t0
     cl_rows.insert(0, ("OpenSim 4.6, Python zero-order hold 1e-4 s (10000 integrate calls)", zoh * 1e3))
     cl_rows = [(n, w, zoh * 1e3 / w) for n, w in cl_rows]

@@ -39,9 +39,9 @@ def right_eye_model(osim, damping: float = 2e-3, version: str = "v2"):
     return m
 
 
-def run_open_loop(osim, model, time_s, excitation, report_times, accuracy=1e-8):
+def prepare_open_loop(osim, model, time_s, excitation, accuracy=1e-8):
     """Excitation table through a PrescribedController (PiecewiseLinearFunction);
-    activations start at the table's first row. Returns q (len(report_times), 3)."""
+    activations start at the table's first row. Returns (model, manager, coordinates)."""
     pc = osim.PrescribedController()
     for i, name in enumerate(OSIM_MUSCLES):
         pc.addActuator(model.getMuscles().get(name))
@@ -59,12 +59,33 @@ def run_open_loop(osim, model, time_s, excitation, report_times, accuracy=1e-8):
     mgr.setIntegratorAccuracy(accuracy)
     s.setTime(0.0)
     mgr.initialize(s)
-    cs = model.getCoordinateSet()
+    return model, mgr, model.getCoordinateSet()
+
+
+def run_open_loop(osim, model, time_s, excitation, report_times, accuracy=1e-8):
+    """q (len(report_times), 3) at the report times."""
+    _, mgr, cs = prepare_open_loop(osim, model, time_s, excitation, accuracy)
     out = []
     for t in report_times:
         s = mgr.integrate(float(t))
         out.append([cs.get(c).getValue(s) for c in COORDS])
     return np.array(out)
+
+
+def python_pd(ctrl):
+    """The released FixationController written out independently in Python,
+    for the zero-order hold: PD per axis, the sign picking one muscle per pair."""
+    def f(t, q, u):
+        dq, du = ctrl.desired(t)
+        e = np.array([ctrl.kp_horizontal * (dq[0] - q[0]) + ctrl.kd_horizontal * (du[0] - u[0]),
+                      ctrl.kp_vertical * (dq[1] - q[1]) + ctrl.kd_vertical * (du[1] - u[1]),
+                      ctrl.kp_torsion * (dq[2] - q[2]) + ctrl.kd_torsion * (du[2] - u[2])])
+        x = np.zeros(6)
+        x[0 if e[0] < 0 else 1] = abs(e[0])
+        x[2 if e[1] > 0 else 3] = abs(e[1])
+        x[4 if e[2] < 0 else 5] = abs(e[2])
+        return x
+    return f
 
 
 def run_zero_order_hold(osim, model, controller, duration, hold, accuracy=1e-8, report_every=None):

@@ -11,8 +11,7 @@ import pytest
 import eyesim
 from conftest import MODELS, gaze_grid, opensim_kinematics
 from eyesim.expression import parse_polynomial
-from opensim_reference import (loadable_v4_xml, opensim_model, opensim_model_from_xml, run_open_loop,
-                               run_zero_order_hold)
+from opensim_reference import opensim_model, python_pd, run_open_loop, run_zero_order_hold
 
 VERSIONS = ("v1", "v2", "v4")
 
@@ -82,15 +81,7 @@ def test_v4_with_its_controller_equals_opensims_hold(osim):
     model = model.with_wrap_arc("opensim_chords")
     ours = eyesim.simulate(model, ctrl, duration_s=1.0, accuracy=1e-9)
 
-    def pd(t, q, u):
-        dq, du = ctrl.desired(t)
-        e = np.array([50 * (dq[0] - q[0]) + 1.5 * (du[0] - u[0]), 50 * (dq[1] - q[1]) + 1.5 * (du[1] - u[1]),
-                      100 * (dq[2] - q[2]) + 0.5 * (du[2] - u[2])])
-        x = np.zeros(6)
-        x[0 if e[0] < 0 else 1], x[2 if e[1] > 0 else 3], x[4 if e[2] < 0 else 5] = abs(e[0]), abs(e[1]), abs(e[2])
-        return x
-
-    _, qs = run_zero_order_hold(osim, opensim_model(osim, "v4"), pd, 1.0, 1e-4, accuracy=1e-7, report_every=1e-3)
+    _, qs = run_zero_order_hold(osim, opensim_model(osim, "v4"), python_pd(ctrl), 1.0, 1e-4, accuracy=1e-7, report_every=1e-3)
     assert np.abs(ours.q - qs).max() < 5e-4
     # and the authors' own OpenSim 4.0 run of v4 (RK-Merson at 1e-3, their plugin) ends where ours does
     r40 = eyesim.Result.load(MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto")

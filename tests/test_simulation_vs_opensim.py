@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import eyesim
-from opensim_reference import right_eye_model, run_open_loop, run_zero_order_hold
+from opensim_reference import python_pd, right_eye_model, run_open_loop, run_zero_order_hold
 
 KC_RELEASED = 34.5297e-4
 
@@ -49,21 +49,6 @@ def test_open_loop_replay_with_exact_geodesic(excitation_table, opensim_open_loo
     assert 1e-6 < err < 1e-4  # larger than the chord run's, and of the chord effect's size
 
 
-def _python_pd(ctrl: eyesim.FixationController):
-    """The released controller written out independently, for the hold."""
-    def f(t, q, u):
-        dq, du = ctrl.desired(t)
-        e = np.array([ctrl.kp_horizontal * (dq[0] - q[0]) + ctrl.kd_horizontal * (du[0] - u[0]),
-                      ctrl.kp_vertical * (dq[1] - q[1]) + ctrl.kd_vertical * (du[1] - u[1]),
-                      ctrl.kp_torsion * (dq[2] - q[2]) + ctrl.kd_torsion * (du[2] - u[2])])
-        x = np.zeros(6)
-        x[0 if e[0] < 0 else 1] = abs(e[0])
-        x[2 if e[1] > 0 else 3] = abs(e[1])
-        x[4 if e[2] < 0 else 5] = abs(e[2])
-        return x
-    return f
-
-
 @pytest.mark.parametrize("damping,holds,bound_hold,bound", [
     (2e-3, (1e-4, 5e-5), 3e-5, 2e-4),   # Fig. 3a: a 1e-4 s hold has converged
     (0.0, (2e-5, 1e-5), 1e-4, 5e-4),    # Fig. 3b: no damping needs a 1e-5 s hold
@@ -74,7 +59,7 @@ def test_closed_loop_against_zero_order_hold(osim, damping, holds, bound_hold, b
     m = (eyesim.Model.upat().with_tissue(cubic_stiffness=KC_RELEASED, damping=damping)
          .with_wrap_arc("opensim_chords"))
     ours = eyesim.simulate(m, ctrl, duration_s=duration, accuracy=1e-9)
-    runs = [run_zero_order_hold(osim, right_eye_model(osim, damping=damping), _python_pd(ctrl),
+    runs = [run_zero_order_hold(osim, right_eye_model(osim, damping=damping), python_pd(ctrl),
                                 duration, h, accuracy=1e-7, report_every=1e-3)[1] for h in holds]
     assert np.abs(runs[0] - runs[1]).max() < bound_hold  # the hold's own convergence
     assert np.abs(ours.q - runs[1]).max() < bound
