@@ -88,27 +88,60 @@ def test_v4_with_its_controller_equals_opensims_hold(osim):
     np.testing.assert_allclose(ours.q[-1, :2], r40.q[-1, :2], atol=3e-3)
 
 
-@pytest.mark.parametrize("variant", ["upat", "weak_lr", "soft_tissue"])
+@pytest.mark.parametrize("variant", ["upat", "weak_lr", "soft_tissue", "chords"])
 def test_written_models_load_in_opensim_and_match(osim, tmp_path, table, variant):
     model = {"upat": eyesim.Model.upat(),
              "weak_lr": eyesim.Model.upat().with_muscle("LR", max_isometric_force=0.5, optimal_fiber_length=0.045),
-             "soft_tissue": eyesim.Model.upat().with_tissue(linear_stiffness=1e-3, cubic_stiffness=1e-2, damping=5e-4)}[variant]
+             "soft_tissue": eyesim.Model.upat().with_tissue(linear_stiffness=1e-3, cubic_stiffness=1e-2, damping=5e-4),
+             "chords": eyesim.Model.upat().with_wrap_arc("opensim_chords")}[variant]
     path = model.to_osim(tmp_path / f"{variant}.osim")
-    # ours -> .osim -> ours (the file states the inertia explicitly)
-    assert eyesim.Model.from_osim(path) == model.with_globe(inertia=model.globe.moment_of_inertia)
+    # ours -> .osim -> ours (the file states the inertia explicitly; reading gives the geodesic rule)
+    back = eyesim.Model.from_osim(path)
+    assert back == model.with_globe(inertia=model.globe.moment_of_inertia).with_wrap_arc("geodesic")
     # ours -> .osim -> OpenSim: kinematics and dynamics
     om = osim.Model(str(path))
     s = om.initSystem()
     g = gaze_grid()
     L, R, W = opensim_kinematics(osim, om, s, g)
-    k = model.with_wrap_arc("opensim_chords").kinematics(g)
-    assert np.abs(k["path_length"] - L).max() < 2e-7
-    assert np.abs(k["moment_arm"] - R).max() < 2e-6
+    k = model.kinematics(g)
+    # a geodesic model becomes WrapSpheres, which OpenSim computes exactly; chords become WrapEllipsoids
+    assert np.abs(k["path_length"] - L).max() < (1e-12 if model.wrap_arc == "geodesic" else 2e-7)
+    assert np.abs(k["moment_arm"] - R).max() < (1e-12 if model.wrap_arc == "geodesic" else 2e-6)
+    np.testing.assert_array_equal(k["wrapping"], W)
     t, e = table
     report = np.arange(0.1, 1.0001, 0.1)
     ref = run_open_loop(osim, osim.Model(str(path)), t, e, report)
-    ours = eyesim.simulate(model.with_wrap_arc("opensim_chords"), eyesim.PrescribedExcitation(t, e), accuracy=1e-10)
+    ours = eyesim.simulate(model, eyesim.PrescribedExcitation(t, e), accuracy=1e-10)
     assert np.abs(ours.q[np.round(report / 1e-3).astype(int)] - ref).max() < 1e-5
+
+
+def test_opensims_wrap_sphere_is_our_exact_geodesic(osim, tmp_path):
+    """An independent check of the geodesic: the released v2 with its wrap
+    ellipsoids replaced by OpenSim WrapSpheres, against our default."""
+    import re
+
+    xml = re.sub(r'<WrapEllipsoid name="(\w+)">(.*?)<dimensions> 0.012 0.012 0.012</dimensions>\s*</WrapEllipsoid>',
+                 lambda m: f'<WrapSphere name="{m.group(1)}">{m.group(2)}<radius>0.012</radius></WrapSphere>',
+                 released("v2").read_text(), flags=re.S)
+    p = tmp_path / "v2_spheres.osim"
+    p.write_text(xml)
+    om = osim.Model(str(p))
+    s = om.initSystem()
+    g = gaze_grid()
+    L, R, W = opensim_kinematics(osim, om, s, g)
+    k = eyesim.Model.from_osim(p).kinematics(g)
+    assert np.abs(k["path_length"] - L).max() < 1e-12
+    assert np.abs(k["moment_arm"] - R).max() < 1e-12
+    np.testing.assert_array_equal(k["wrapping"], W)
+
+
+@pytest.mark.parametrize("v", VERSIONS)
+def test_read_files_opensim_46_wrote(osim, tmp_path, v):
+    """The released models as OpenSim 4.6 serializes them read the same."""
+    om = opensim_model(osim, v)
+    om.initSystem()
+    om.printToXML(str(tmp_path / f"{v}.osim"))
+    assert eyesim.Model.from_osim(tmp_path / f"{v}.osim") == eyesim.Model.from_osim(released(v))
 
 
 def test_json_description_round_trip(tmp_path):

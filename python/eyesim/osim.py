@@ -505,10 +505,12 @@ def _el(parent: Element, tag: str, text: Any = None, **attrs: str) -> Element:
 def to_osim(model: Model, path: str | os.PathLike[str], name: str = "eyesim_model",
             controller: FixationController | None = None) -> Path:
     """Write ``model`` as an OpenSim 4.x model that OpenSim 4.6 loads, with
-    absolute socket paths. Wrap spheres are WrapEllipsoids with equal radii, so
-    OpenSim measures wrapped arcs by its chord rule (compare with
-    ``model.with_wrap_arc("opensim_chords")``). A FixationController is written
-    as the authors' plugin expects it (OpenSim needs that plugin to load it)."""
+    absolute socket paths. The wrap rule decides the wrap objects: a geodesic
+    model gets WrapSpheres (OpenSim's WrapSphere is the exact geodesic), an
+    ``opensim_chords`` model the released model's WrapEllipsoids (OpenSim's
+    chord rule). Reading a file back always gives the geodesic rule. A
+    FixationController is written as the authors' plugin expects it (OpenSim
+    needs that plugin to load it)."""
     doc = Element("OpenSimDocument", {"Version": "40000"})
     m = _el(doc, "Model", name=name)
     _el(m, "credits", "Written by eyesim from the model of Filip, Stanev & Moustakas (2018).")
@@ -523,10 +525,20 @@ def to_osim(model: Model, path: str | os.PathLike[str], name: str = "eyesim_mode
     I = model.globe.moment_of_inertia
     _el(body, "inertia", (I, I, I, 0.0, 0.0, 0.0))
     wraps = _el(_el(body, "WrapObjectSet", name="wrapobjectset"), "objects")
-    # A sphere's orientation is no geometry, but OpenSim's ellipsoid algorithm
-    # depends on it: with the recti sphere unrotated it wraps LR about 1 mm long
-    # at some gazes. The released model's orientations are the ones it gets right.
+    # OpenSim's WrapSphere computes the exact geodesic (our default, to 1e-14 m);
+    # its WrapEllipsoid the chord rule. A sphere's orientation is no geometry,
+    # but the ellipsoid algorithm depends on it: with the recti ellipsoid
+    # unrotated it wraps LR ~1 mm long at some gazes, so it gets the released
+    # model's orientation.
     for wname, r, rot in zip(("recti", "obliques"), model.wrap_sphere_radius, ((0.7854, 0.0, 0.0), (0.0, 0.0, 0.0))):
+        if model.wrap_arc == "geodesic":
+            w = _el(wraps, "WrapSphere", name=f"{wname}_wrap")
+            _el(w, "xyz_body_rotation", (0.0, 0.0, 0.0))
+            _el(w, "translation", (0.0, 0.0, 0.0))
+            _el(w, "active", "true")
+            _el(w, "quadrant", "all")
+            _el(w, "radius", r)
+            continue
         w = _el(wraps, "WrapEllipsoid", name=f"{wname}_wrap")
         _el(w, "xyz_body_rotation", rot)
         _el(w, "translation", (0.0, 0.0, 0.0))
