@@ -38,7 +38,7 @@ def main() -> None:
             t = time.perf_counter()
             eyesim.simulate_many(model, ctrls, executor=ex, integrator="dopri5")
             rate = args.runs / (time.perf_counter() - t)
-            rows.append(("dopri5, Dask LocalCluster (2 processes)", rate, float("nan")))
+            rows.append(("dopri5, Dask LocalCluster (2 worker processes)", rate, "-"))
     except ImportError:
         rows.append(("Dask LocalCluster", "not installed", ""))
     text = table(("simulate_many, 1-s saccades", "runs per second", "vs 1 thread"), rows)
