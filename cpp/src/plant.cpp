@@ -42,6 +42,7 @@ struct EyePlant::Impl {
 
     Parameters p;
     std::array<MuscleCurves, kNumMuscles> curves;
+    std::array<PathConstants, kNumMuscles> paths;  // what does not change as the globe turns
     const SimbodyMatterSubsystem* matter = nullptr;
     const GeneralForceSubsystem* forces = nullptr;
     MobilizedBody::Gimbal globe;
@@ -55,10 +56,7 @@ struct EyePlant::Impl {
     Vec3 q(const State& s) const { return Vec3(globe.getOneQ(s, 0), globe.getOneQ(s, 1), globe.getOneQ(s, 2)); }
     Vec3 u(const State& s) const { return Vec3(globe.getOneU(s, 0), globe.getOneU(s, 1), globe.getOneU(s, 2)); }
 
-    PathGeometry pathOf(int i, const Vec3& insertion) const {
-        const MuscleParameters& m = p.muscles[i];
-        return musclePath(m.origin, m.pulley, insertion, p.wrap_spheres[m.wrap_sphere].radius, p.wrap_arc);
-    }
+    PathGeometry pathOf(int i, const Vec3& insertion) const { return musclePath(paths[i], insertion); }
 
     void excitations(const State& s, const EyePlant& eye, Excitations& e) const {
         if (controller) {
@@ -188,7 +186,12 @@ EyePlant::EyePlant(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces
     validate(parameters);
     Impl& d = *impl_;
     d.p = parameters;
-    for (int i = 0; i < kNumMuscles; ++i) d.curves[i] = MuscleCurves::build(parameters.muscles[i]);
+    for (int i = 0; i < kNumMuscles; ++i) {
+        const MuscleParameters& m = parameters.muscles[i];
+        d.curves[i] = MuscleCurves::build(m);
+        d.paths[i] = PathConstants(m.origin, m.pulley, m.insertion.norm(), parameters.wrap_spheres[m.wrap_sphere].radius,
+                                   parameters.wrap_arc);
+    }
     d.matter = &matter;
     d.forces = &forces;
     d.parent = parent.getMobilizedBodyIndex();
