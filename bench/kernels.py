@@ -6,7 +6,6 @@ integrator steps per simulated second.
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 

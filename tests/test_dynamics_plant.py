@@ -4,7 +4,6 @@ independent values: OpenSim 4.6, the conventions, and work-energy balance."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import eyesim
 from conftest import COORDS, OSIM_MUSCLES

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
-import eyesim
 from conftest import gaze_grid, opensim_kinematics
 
 RNG = np.random.default_rng(7)

@@ -35,7 +35,7 @@ def cmd_saccade(args: argparse.Namespace) -> int:
     plot_saccade(r, png, title=f"saccade to ({args.horizontal_deg}, {args.vertical_deg}) deg at "
                                f"{args.velocity_deg_s} deg/s, tissue damping {model.tissue.damping} N m s/rad")
     peak = np.degrees(np.abs(r.u[:, 0]).max())
-    print(f"final gaze (deg): " + ", ".join(f"{v:.3f}" for v in np.degrees(r.q[-1])))
+    print("final gaze (deg): " + ", ".join(f"{v:.3f}" for v in np.degrees(r.q[-1])))
     print(f"peak horizontal velocity: {peak:.1f} deg/s; integrator steps: {r.stats['steps']}")
     print(f"wrote {out / 'saccade.csv'} and {png}")
     return 0
