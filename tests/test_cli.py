@@ -66,3 +66,14 @@ def test_figures(tmp_path_factory, name):
     if not (out / "fig2.png").exists():
         assert main(["figures", "--out", str(out)]) == 0
     assert_picture(out / f"{name}.png")
+
+
+def test_plot_a_states_file_without_controls(tmp_path):
+    """A result read from OpenSim's states file has no excitations: still plots."""
+    import eyesim
+    from eyesim.plotting import plot_saccade
+
+    r = eyesim.Result.load(Path(__file__).resolve().parents[2] / "shared" / "models" /
+                           "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto")
+    plot_saccade(r, tmp_path / "v4.png")
+    assert_picture(tmp_path / "v4.png")

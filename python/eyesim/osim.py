@@ -620,7 +620,7 @@ def to_osim(model: Model, path: str | os.PathLike[str], name: str = "eyesim_mode
         e = _el(forces, "ExpressionBasedCoordinateForce", name=f"{c}_tissue")
         _el(e, "coordinate", f"r_eye_{c}")
         _el(e, "expression", f"-{_v(t.linear_stiffness)}*q-{_v(t.cubic_stiffness)}*q^3-{_v(t.damping)}*qdot")
-    p = Path(path)
-    with atomic_write(p, "wb") as fh:
+    out = Path(path)
+    with atomic_write(out, "wb") as fh:
         fh.write(b'<?xml version="1.0" encoding="UTF-8" ?>\n' + tostring(doc, encoding="utf-8"))
-    return p
+    return out

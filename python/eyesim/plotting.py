@@ -34,9 +34,12 @@ def plot_saccade(result: Result, path: str | Path | None = None, title: str | No
         if result.desired_q is not None:
             ax[0].plot(t, np.degrees(result.desired_q[:, k]), ":", color=line.get_color(), lw=1)
         ax[1].plot(t, np.degrees(result.u[:, k]), label=name)
-    for i, m in enumerate(MUSCLE_NAMES):
-        ax[2].plot(t, result.excitation[:, i], color=MUSCLE_COLORS[m], label=f"{m} excitation")
-        ax[2].plot(t, result.activation[:, i], "--", color=MUSCLE_COLORS[m], lw=1)
+    for i, m in enumerate(MUSCLE_NAMES):  # a result read from a states file may lack excitations
+        if result.excitation is not None:
+            ax[2].plot(t, result.excitation[:, i], color=MUSCLE_COLORS[m], label=f"{m} excitation")
+        if result.activation is not None:
+            ax[2].plot(t, result.activation[:, i], "--", color=MUSCLE_COLORS[m], lw=1,
+                       label=None if result.excitation is not None else f"{m} activation")
     ax[0].set(xlabel="time (s)", ylabel="coordinate (deg)", title="generalized coordinates")
     ax[1].set(xlabel="time (s)", ylabel="velocity (deg/s)", title="generalized velocities")
     ax[2].set(xlabel="time (s)", ylabel="excitation / activation", title="muscle excitation (--- activation)")
