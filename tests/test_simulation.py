@@ -266,3 +266,13 @@ def test_tiny_targets_give_finite_trajectories(tiny):
         assert np.all(np.isfinite(q)) and np.all(np.isfinite(qd))
     r = eyesim.simulate(eyesim.Model.upat(), c, duration_s=0.05, integrator="dopri5")
     assert np.all(np.isfinite(r.q))
+
+
+def test_saved_files_get_the_usual_permissions(tmp_path, saccade):
+    import os
+    import stat
+
+    um = os.umask(0)
+    os.umask(um)
+    p = saccade.save(tmp_path / "run.csv")
+    assert stat.S_IMODE(p.stat().st_mode) == 0o666 & ~um

@@ -8,6 +8,10 @@ import tempfile
 from pathlib import Path
 from typing import IO, Iterator
 
+# mkstemp creates 0600 files; a saved result should get the usual permissions
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 @contextlib.contextmanager
 def atomic_write(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]:
@@ -19,6 +23,7 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]:
     try:
         with os.fdopen(fd, mode) as fh:
             yield fh
+        os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, p)
     except BaseException:
         if os.path.exists(tmp):
