@@ -75,8 +75,31 @@ def test_plain_cmake_install_prefix(tmp_path):
     np.testing.assert_allclose([float(x) for x in final[1:4]], r.q[-1], atol=1e-9)
 
 
-def test_cmake_prefix_entry_point():
+def test_cmake_prefix_entry_point(tmp_path):
     """A downstream scikit-build-core project finds the package with no settings."""
     eps = [e for e in entry_points(group="cmake.prefix") if e.name == "eyesim"]
     assert eps, "no cmake.prefix entry point named eyesim"
-    assert Path(eyesim.get_cmake_dir(), "eyesimConfig.cmake").is_file()
+    pytest.importorskip("scikit_build_core")
+    (tmp_path / "pyproject.toml").write_text(
+        '[build-system]\nrequires = ["scikit-build-core"]\nbuild-backend = "scikit_build_core.build"\n'
+        '[project]\nname = "eyesim-downstream-probe"\nversion = "0.0.1"\n[tool.scikit-build]\nwheel.packages = []\n')
+    (tmp_path / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.18)\nproject(probe LANGUAGES CXX)\nset(CMAKE_CXX_STANDARD 17)\n"
+        "find_package(eyesim CONFIG REQUIRED)\nadd_executable(probe probe.cpp)\n"
+        "target_link_libraries(probe PRIVATE eyesim::eyesim)\ninstall(TARGETS probe DESTINATION probe_bin)\n")
+    (tmp_path / "probe.cpp").write_text(
+        "#include <eyesim/eyesim.h>\n#include <cstdio>\nint main() { std::printf(\"%.12f\\n\", "
+        "eyesim::muscleKinematics(eyesim::upat(), eyesim::LR, SimTK::Vec3(0.1, 0.2, 0)).length); }\n")
+    import sys
+    import zipfile
+
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-build-isolation", "--no-deps", "-w",
+                    str(tmp_path / "dist"), str(tmp_path)], check=True, capture_output=True, text=True)
+    wheel = next((tmp_path / "dist").glob("*.whl"))
+    with zipfile.ZipFile(wheel) as z:
+        name = next(n for n in z.namelist() if n.endswith("probe_bin/probe"))
+        z.extract(name, tmp_path / "x")
+    exe = tmp_path / "x" / name
+    exe.chmod(0o755)
+    expected = eyesim.Model.upat().path_lengths([0.1, 0.2, 0.0])[0]
+    assert float(_run(exe)) == pytest.approx(expected, abs=1e-12)
