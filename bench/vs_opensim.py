@@ -33,11 +33,15 @@ KC = 34.5297e-4
 
 def opensim_open_loop(osim, t_tab, e_tab, accuracy):
     """One timed integrate call over 1 s: (wall seconds, steps)."""
-    _, mgr, _ = prepare_open_loop(osim, right_eye_model(osim), t_tab, e_tab, accuracy)
+    # keep the model referenced while its Manager runs (OpenSim's Python objects
+    # do not keep each other alive)
+    model, mgr, _ = prepare_open_loop(osim, right_eye_model(osim), t_tab, e_tab, accuracy)
     t0 = time.perf_counter()
     mgr.integrate(1.0)
     wall = time.perf_counter() - t0
-    return wall, mgr.getStatesTable().getNumRows() - 1
+    steps = mgr.getStatesTable().getNumRows() - 1
+    del mgr, model
+    return wall, steps
 
 
 def main() -> None:

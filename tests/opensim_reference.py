@@ -41,7 +41,8 @@ def right_eye_model(osim, damping: float = 2e-3, version: str = "v2"):
 
 def prepare_open_loop(osim, model, time_s, excitation, accuracy=1e-8):
     """Excitation table through a PrescribedController (PiecewiseLinearFunction);
-    activations start at the table's first row. Returns (model, manager, coordinates)."""
+    activations start at the table's first row. Returns (model, manager,
+    coordinates); keep the model referenced while the manager runs."""
     pc = osim.PrescribedController()
     for i, name in enumerate(OSIM_MUSCLES):
         pc.addActuator(model.getMuscles().get(name))
