@@ -40,32 +40,43 @@ std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const Multib
     return std::make_unique<RungeKuttaMersonIntegrator>(system);
 }
 
-void record(const EyePlant& eye, const State& s, const Controller* c, SimulationResult& r) {
-    r.time.push_back(s.getTime());
+// One output sample, whichever engine produced it.
+void append(SimulationResult& r, double t, const Vec3& q, const Vec3& u, const double* activation,
+            const PlantOutputs& out, const Controller* c) {
+    r.time.push_back(t);
     for (int k = 0; k < kNumCoordinates; ++k) {
-        r.q.push_back(eye.coordinate(s, k));
-        r.u.push_back(eye.speed(s, k));
-        r.tissue_torque.push_back(eye.tissueTorque(s, k));
+        r.q.push_back(q[k]);
+        r.u.push_back(u[k]);
+        r.tissue_torque.push_back(out.tissue_torque[k]);
     }
     for (int i = 0; i < kNumMuscles; ++i) {
-        const FiberState f = eye.fiber(s, i);
-        r.activation.push_back(clampActivation(eye.activation(s, i)));
-        r.excitation.push_back(eye.excitation(s, i));
-        r.force.push_back(f.tension);
-        r.fiber_length.push_back(f.fiber_length);
-        r.fiber_velocity.push_back(f.fiber_velocity);
-        r.path_length.push_back(f.fiber_length + eye.parameters().muscles[i].tendon_slack_length);
+        r.activation.push_back(clampActivation(activation[i]));
+        r.excitation.push_back(out.excitation[i]);
+        r.force.push_back(out.fiber[i].tension);
+        r.fiber_length.push_back(out.fiber[i].fiber_length);
+        r.fiber_velocity.push_back(out.fiber[i].fiber_velocity);
+        r.path_length.push_back(out.path_length[i]);
     }
     Vec3 dq(0), du(0);
-    if (c && c->desired(s.getTime(), dq, du)) {
+    if (c && c->desired(t, dq, du)) {
         r.has_desired = true;
         for (int k = 0; k < 3; ++k) { r.desired_q.push_back(dq[k]); r.desired_u.push_back(du[k]); }
     }
 }
 
-}  // namespace
-
-namespace {
+// A sample of the EyePlant on Simbody (state realized to Dynamics).
+void record(const EyePlant& eye, const State& s, const Controller* c, SimulationResult& r) {
+    PlantOutputs out;
+    double a[kNumMuscles];
+    for (int i = 0; i < kNumMuscles; ++i) {
+        out.fiber[i] = eye.fiber(s, i);
+        out.excitation[i] = eye.excitation(s, i);
+        out.path_length[i] = out.fiber[i].fiber_length + eye.parameters().muscles[i].tendon_slack_length;
+        a[i] = eye.activation(s, i);
+    }
+    for (int k = 0; k < kNumCoordinates; ++k) out.tissue_torque[k] = eye.tissueTorque(s, k);
+    append(r, s.getTime(), eye.coordinates(s), eye.speeds(s), a, out, c);
+}
 
 // The standalone fast path: the closed-form right-hand side and Dormand-Prince
 // with dense output (outputs cost no steps).
@@ -86,25 +97,7 @@ SimulationResult simulateStandalone(const Parameters& p, std::shared_ptr<const C
     SimulationResult r;
     auto record = [&](double t, const double* s) {
         plantDerivatives(model, c, t, s, xd, &out);
-        r.time.push_back(t);
-        for (int k = 0; k < 3; ++k) {
-            r.q.push_back(s[k]);
-            r.u.push_back(s[3 + k]);
-            r.tissue_torque.push_back(out.tissue_torque[k]);
-        }
-        for (int i = 0; i < kNumMuscles; ++i) {
-            r.activation.push_back(clampActivation(s[6 + i]));
-            r.excitation.push_back(out.excitation[i]);
-            r.force.push_back(out.fiber[i].tension);
-            r.fiber_length.push_back(out.fiber[i].fiber_length);
-            r.fiber_velocity.push_back(out.fiber[i].fiber_velocity);
-            r.path_length.push_back(out.path_length[i]);
-        }
-        Vec3 dq(0), du(0);
-        if (c.desired(t, dq, du)) {
-            r.has_desired = true;
-            for (int k = 0; k < 3; ++k) { r.desired_q.push_back(dq[k]); r.desired_u.push_back(du[k]); }
-        }
+        append(r, t, Vec3(s[0], s[1], s[2]), Vec3(s[3], s[4], s[5]), s + 6, out, &c);
     };
     Dopri5 integ(kStateSize, [&](double t, const double* s, double* d) { plantDerivatives(model, c, t, s, d); },
                  o.accuracy);

@@ -13,7 +13,7 @@ from typing import Any, Sequence
 from .controllers import as_controller
 from .model import Model
 from .results import Result
-from .simulation import simulate
+from .simulation import check_options, simulate
 
 
 class BatchError(RuntimeError):
@@ -67,6 +67,9 @@ def simulate_many(
         raise TypeError(f"executor must be a concurrent.futures.Executor, not {type(executor).__name__}")
     if not ctrls:
         return []
+    # bad options are the caller's error, once, not a failure of every run
+    for m in {id(m): m for m in models}.values():
+        check_options(m, duration_s, **simulate_options)
     own = executor is None
     pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
     results: list[Result | None] = [None] * len(ctrls)

@@ -29,10 +29,6 @@ OSIM_MUSCLE_NAMES = {"LR": "r_Lateral_Rectus", "MR": "r_Medial_Rectus", "SR": "r
                      "IR": "r_Inferior_Rectus", "SO": "r_Superior_Oblique", "IO": "r_Inferior_Oblique"}
 # CustomJoint rotation axes of the globe, in order, and the coordinate each drives
 JOINT_AXES = ((0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0))
-# elements that never change the physics
-IGNORED = {"VisibleObject", "attached_geometry", "FrameGeometry", "MarkerSet", "ContactGeometrySet",
-           "ProbeSet", "credits", "publications", "length_units", "force_units", "defaults", "Appearance",
-           "WrapObjectSet", "geometry"}
 
 
 def load_osim(path: str | os.PathLike[str]) -> tuple[Model, FixationController | None]:
@@ -365,8 +361,7 @@ class _Reader:
                 raise self.fail(f"wrap object {name}: {w.tag} is not supported")
             if _floats(_text(w, "translation", "0 0 0"), 3, f"wrap object {name}") != (0.0, 0.0, 0.0):
                 raise self.fail(f"wrap object {name}: must be centred on the globe")
-            if (_text(w, "quadrant", "all") or "all").lower() not in ("all", "+x", "-x", "+y", "-y", "+z", "-z") or \
-                    (_text(w, "quadrant", "all") or "all").lower() != "all":
+            if (_text(w, "quadrant", "all") or "all").lower() != "all":
                 raise self.fail(f"wrap object {name}: only quadrant 'all' is supported")
             if not (r > 0):
                 raise self.fail(f"wrap object {name}: radius must be > 0")
@@ -397,7 +392,7 @@ class _Reader:
             if _float(f, tag, w, 0.0) != 0.0:
                 raise self.fail(f"{w}: {what} ({tag}) other than 0 is not supported")
 
-        def curve(tag: str, cls: type, optional: bool = False) -> Any:
+        def curve(tag: str, cls: type) -> Any:
             e = f.find(tag)
             fields = {}
             for fl in dataclasses.fields(cls):

@@ -48,10 +48,7 @@ def plot_saccade(result: Result, path: str | Path | None = None, title: str | No
         a.legend(fontsize=8)
     if title:
         fig.suptitle(title)
-    if path is not None:
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-    return fig
+    return _finish(plt, fig, path)
 
 
 def plot_model(model: Any, q: Any = (0.0, 0.0, 0.0), activation: Any = None, path: str | Path | None = None,
@@ -99,13 +96,18 @@ def plot_model(model: Any, q: Any = (0.0, 0.0, 0.0), activation: Any = None, pat
     ax.legend(fontsize=8, loc="upper left")
     if title:
         ax.set_title(title)
-    if path is not None:
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-    return fig
+    return _finish(plt, fig, path)
 
 
 def _rotation(q: np.ndarray) -> np.ndarray:
     from . import _core
 
     return np.asarray(_core.globe_rotation(tuple(float(x) for x in q)))
+
+
+def _finish(plt: Any, fig: Any, path: str | Path | None) -> Any:
+    """Save to ``path`` (PNG) and release the figure, or hand it back."""
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return fig

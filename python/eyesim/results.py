@@ -83,9 +83,11 @@ class Result:
         from t = 0, to the first sample above the threshold), overshoot (rad,
         beyond the final value in the direction of motion) and final error
         (rad, against the desired final value if known)."""
+        from ._validation import finite_number
+
         k = _index(coordinate, COORDINATE_NAMES, "coordinate")
         q, u, t = self.q[:, k], self.u[:, k], self.time
-        thr = np.radians(velocity_threshold_deg_s)
+        thr = np.radians(finite_number(velocity_threshold_deg_s, "velocity_threshold_deg_s", low=0, low_open=True))
         fast = np.abs(u) > thr
         amplitude = q[-1] - q[0]
         metrics = {"amplitude": float(amplitude), "peak_velocity": float(np.abs(u).max()),

@@ -51,6 +51,44 @@ def _check_ranges(model: Model, c: Any, duration: float) -> None:
                 return
 
 
+def check_options(
+    model: Model,
+    duration_s: float = 1.0,
+    output_step_s: float = 1e-3,
+    accuracy: float = 1e-6,
+    integrator: str = "rk-merson",
+    initial_q: Sequence[float] | None = None,
+    initial_u: Sequence[float] = (0.0, 0.0, 0.0),
+    initial_activation: Sequence[float] | None = None,
+) -> tuple[Any, ...]:
+    """The options of :func:`simulate`, checked (a clear ValueError or
+    TypeError naming the option), as the C++ core takes them."""
+    if not isinstance(model, Model):
+        raise TypeError(f"model must be an eyesim.Model, not {type(model).__name__}")
+    duration = finite_number(duration_s, "duration_s", low=0, low_open=True)
+    step = finite_number(output_step_s, "output_step_s", low=0, low_open=True, high=duration)
+    acc = finite_number(accuracy, "accuracy", low=0, high=1, low_open=True, high_open=True)
+    samples = int(np.floor(duration / step + 1e-9)) + 1
+    if samples * BYTES_PER_SAMPLE > MAX_RESULT_BYTES:
+        raise ValueError(f"duration_s / output_step_s = {samples} samples would need "
+                         f"{samples * BYTES_PER_SAMPLE / 1024**3:.1f} GiB of results (limit "
+                         f"{MAX_RESULT_BYTES / 1024**3:.0f} GiB); use a longer output_step_s")
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, not {integrator!r}")
+    q0, lead = as_gazes(model.default_q if initial_q is None else initial_q, "initial_q")
+    u0, lead_u = as_gazes(initial_u, "initial_u")
+    if lead != () or lead_u != ():
+        raise ValueError("initial_q and initial_u must each be 3 numbers")
+    if initial_activation is None:
+        a0 = [float("nan")] * 6
+    else:
+        a = np.asarray(initial_activation, dtype=float)
+        if a.shape != (6,) or not np.all((a >= 0) & (a <= 1)):
+            raise ValueError("initial_activation must be 6 numbers in [0, 1]")
+        a0 = [float(x) for x in a]
+    return (duration, step, acc, integrator, tuple(q0[0]), tuple(u0[0]), a0)
+
+
 def simulate(
     model: Model,
     controller: Any,
@@ -73,33 +111,11 @@ def simulate(
     (about 10x faster). A desired gaze beyond ``model.coordinate_ranges``
     warns. A failed integration raises :class:`SimulationError` carrying the
     result up to the failure."""
-    if not isinstance(model, Model):
-        raise TypeError(f"model must be an eyesim.Model, not {type(model).__name__}")
+    args = check_options(model, duration_s, output_step_s, accuracy, integrator, initial_q, initial_u,
+                         initial_activation)
     c = as_controller(controller)
-    duration = finite_number(duration_s, "duration_s", low=0, low_open=True)
-    step = finite_number(output_step_s, "output_step_s", low=0, low_open=True, high=duration)
-    acc = finite_number(accuracy, "accuracy", low=0, high=1, low_open=True, high_open=True)
-    samples = int(np.floor(duration / step + 1e-9)) + 1
-    if samples * BYTES_PER_SAMPLE > MAX_RESULT_BYTES:
-        raise ValueError(f"duration_s / output_step_s = {samples} samples would need "
-                         f"{samples * BYTES_PER_SAMPLE / 1024**3:.1f} GiB of results (limit "
-                         f"{MAX_RESULT_BYTES / 1024**3:.0f} GiB); use a longer output_step_s")
-    if integrator not in INTEGRATORS:
-        raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, not {integrator!r}")
-    q0, lead = as_gazes(model.default_q if initial_q is None else initial_q, "initial_q")
-    u0, lead_u = as_gazes(initial_u, "initial_u")
-    if lead != () or lead_u != ():
-        raise ValueError("initial_q and initial_u must each be 3 numbers")
-    if initial_activation is None:
-        a0 = [float("nan")] * 6
-    else:
-        a = np.asarray(initial_activation, dtype=float)
-        if a.shape != (6,) or not np.all((a >= 0) & (a <= 1)):
-            raise ValueError("initial_activation must be 6 numbers in [0, 1]")
-        a0 = [float(x) for x in a]
-    _check_ranges(model, c, duration)
-    d = _core.simulate(model._parameters, c._core_controller, duration, step, acc, integrator,
-                       tuple(q0[0]), tuple(u0[0]), a0)
+    _check_ranges(model, c, args[0])
+    d = _core.simulate(model._parameters, c._core_controller, *args)
     result = from_core(d)
     if d["failure"]:
         raise SimulationError(d["failure"], result)
