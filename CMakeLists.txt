@@ -26,18 +26,28 @@ endif()
 option(EYESIM_BUILD_PYTHON "Build the Python extension" ${_eyesim_python_default})
 option(EYESIM_BUILD_TESTS "Build the C++ tests" OFF)
 
-# The core: C++ only, knows nothing of Python.
+# The core, by layer (see cpp/include/eyesim/eyesim.h): C++ only, knows nothing of Python.
 add_library(eyesim STATIC
-  cpp/src/parameters.cpp
-  cpp/src/curves.cpp
-  cpp/src/geodesic.cpp
-  cpp/src/muscle.cpp
-  cpp/src/plant.cpp
-  cpp/src/controller.cpp
-  cpp/src/statics.cpp
-  cpp/src/dynamics.cpp
-  cpp/src/integrator.cpp
-  cpp/src/simulation.cpp)
+  cpp/src/model/parameters.cpp
+  cpp/src/model/curves.cpp
+  cpp/src/model/eye_model.cpp
+  cpp/src/physics/globe.cpp
+  cpp/src/physics/path.cpp
+  cpp/src/physics/muscle.cpp
+  cpp/src/physics/evaluate.cpp
+  cpp/src/physics/statics.cpp
+  cpp/src/control/controller.cpp
+  cpp/src/control/fixation.cpp
+  cpp/src/control/prescribed.cpp
+  cpp/src/engines/engine.cpp
+  cpp/src/engines/closed_form.cpp
+  cpp/src/engines/simbody_eye.cpp
+  cpp/src/engines/simbody_engine.cpp
+  cpp/src/integrators/stepper.cpp
+  cpp/src/integrators/dopri5.cpp
+  cpp/src/integrators/rodas.cpp
+  cpp/src/integrators/simbody_integrator.cpp
+  cpp/src/driver/simulate.cpp)
 add_library(eyesim::eyesim ALIAS eyesim)
 # Where things go: a plain `cmake --install` uses the GNU layout; the wheel puts
 # the C++ package inside the Python package (eyesim.get_cmake_dir()).
@@ -79,10 +89,15 @@ if(EYESIM_BUILD_PYTHON)
   pybind11_add_module(_core MODULE
     cpp/bindings/module.cpp
     cpp/bindings/parameters.cpp
+    cpp/bindings/model.cpp
     cpp/bindings/kinematics.cpp
+    cpp/bindings/evaluate.cpp
     cpp/bindings/curves.cpp
     cpp/bindings/controllers.cpp
-    cpp/bindings/simulation.cpp)
+    cpp/bindings/callback.cpp
+    cpp/bindings/simulation.cpp
+    cpp/bindings/statics.cpp
+    cpp/bindings/timing.cpp)
   target_link_libraries(_core PRIVATE eyesim)
   target_compile_options(_core PRIVATE -Wall -Wextra)
   install(TARGETS _core LIBRARY DESTINATION eyesim)
@@ -93,7 +108,7 @@ if(EYESIM_BUILD_TESTS)
   add_executable(eyesim_tests cpp/tests/test_core.cpp)
   target_link_libraries(eyesim_tests PRIVATE eyesim)
   target_compile_options(eyesim_tests PRIVATE -Wall -Wextra)
-  foreach(group curves paths muscles dynamics embedding simulation)
+  foreach(group curves paths muscles dynamics embedding integrators simulation statics)
     add_test(NAME ${group} COMMAND eyesim_tests ${group})
   endforeach()
 endif()

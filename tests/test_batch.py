@@ -91,7 +91,7 @@ def test_progress_bar(capsys):
 @pytest.mark.parametrize("kwargs,exc", [({"workers": 0}, ValueError), ({"workers": 1.5}, ValueError),
                                         ({"executor": "pool"}, TypeError), ({"duration_s": -1}, ValueError),
                                         ({"accuracy": float("nan")}, ValueError), ({"integrator": "x"}, ValueError),
-                                        ({"max_steps": 3}, TypeError)])
+                                        ({"max_stepz": 3}, TypeError)])
 def test_bad_batch_arguments(kwargs, exc):
     with pytest.raises(exc):
         eyesim.simulate_many(MODEL, CONTROLLERS[:1], **kwargs)

@@ -65,7 +65,7 @@ BAD_INPUTS = [
     ("static_fixation NaN", lambda: eyesim.static_fixation(MODEL, math.nan, 0), ValueError, "horizontal_deg"),
     ("Result.muscle unknown name", lambda: eyesim.Result.load(MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto").muscle("XX"), ValueError, "unknown muscle"),
     ("Result.load missing file", lambda: eyesim.Result.load("/nonexistent/run.npz"), FileNotFoundError, "no such"),
-    ("Result.load unknown suffix", lambda: eyesim.Result.load(MODELS / "opensim.log"), ValueError, "unsupported"),
+    ("Result.load unknown suffix", lambda: eyesim.Result.load(MODELS / "jEyeRL" / "README.md"), ValueError, "unsupported"),
     ("saccade_metrics threshold = nan", lambda: eyesim.Result.load(MODELS / "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto").saccade_metrics(velocity_threshold_deg_s=math.nan), ValueError, "velocity_threshold_deg_s"),
     ("simulate_many bad duration", lambda: eyesim.simulate_many(MODEL, [eyesim.FixationController(1, 0)], duration_s=-1), ValueError, "duration_s"),
     ("load_osim missing file", lambda: eyesim.load_osim("/nonexistent/m.osim"), FileNotFoundError, "no such"),

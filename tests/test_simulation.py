@@ -112,8 +112,13 @@ def test_callback_controller_matches_the_builtin_one(saccade):
         x[4 if e[2] < 0 else 5] = abs(e[2])
         return x
 
+    # dopri5 needs no Jacobian (rodas4 differentiates a callback numerically,
+    # the C++ controller analytically: two integrations, equal to their accuracy)
+    ref = eyesim.simulate(eyesim.Model.upat(), c, integrator="dopri5")
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.CallbackController(fn), integrator="dopri5")
+    assert np.abs(r.q - ref.q).max() < 1e-9
     r = eyesim.simulate(eyesim.Model.upat(), eyesim.CallbackController(fn))
-    assert np.abs(r.q - saccade.q).max() < 1e-9
+    assert np.abs(r.q - saccade.q).max() < 1e-6
 
 
 def test_callback_exceptions_propagate():

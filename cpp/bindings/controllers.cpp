@@ -1,47 +1,13 @@
+// The C++ controllers, constructed from checked Python arguments.
 #include "bindings.h"
-
-#include <cmath>
-#include <stdexcept>
-
 #include "callback.h"
-#include "eyesim/controller.h"
-#include "eyesim/plant.h"
+#include "eyesim/control/controller.h"
+#include "eyesim/control/fixation.h"
+#include "eyesim/control/prescribed.h"
 
 namespace eyesim_py {
 
 using namespace eyesim;
-
-void CallbackController::computeExcitations(const ControlInput& in, Excitations& out) const {
-    py::gil_scoped_acquire gil;
-    if (pending_) throw std::runtime_error("callback controller failed earlier in this run");
-    try {
-        const SimTK::Vec3 &q = in.q, &u = in.u;
-        py::array_t<double> qa(3), ua(3);
-        for (int k = 0; k < 3; ++k) { qa.mutable_at(k) = q[k]; ua.mutable_at(k) = u[k]; }
-        py::object r = fn_(in.time, qa, ua);
-        auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
-        if (!arr || arr.size() != kNumMuscles)
-            throw py::value_error("callback controller must return 6 excitations (LR, MR, SR, IR, SO, IO)");
-        for (int i = 0; i < kNumMuscles; ++i) {
-            out[i] = arr.data()[i];
-            if (!std::isfinite(out[i])) throw py::value_error("callback controller returned a non-finite excitation");
-        }
-    } catch (py::error_already_set& e) {
-        pending_ = std::make_shared<py::error_already_set>(std::move(e));
-        throw std::runtime_error("callback controller raised a Python exception");
-    } catch (const py::builtin_exception& e) {
-        e.set_error();
-        pending_ = std::make_shared<py::error_already_set>();
-        throw std::runtime_error("callback controller raised a Python exception");
-    }
-}
-
-void CallbackController::rethrowPending() const {
-    if (!pending_) return;
-    std::shared_ptr<py::error_already_set> e = std::move(pending_);
-    pending_.reset();
-    throw *e;
-}
 
 void bindControllers(py::module_& m) {
     py::class_<Controller, std::shared_ptr<Controller>>(m, "Controller")
@@ -49,7 +15,24 @@ void bindControllers(py::module_& m) {
             SimTK::Vec3 q(0), u(0);
             if (!c.desired(t, q, u)) return py::none();
             return py::make_tuple(toTuple(q), toTuple(u));
-        });
+        })
+        .def("excitations", [](const Controller& c, double t, const std::array<double, 3>& q,
+                               const std::array<double, 3>& u) {
+            ControlInput in;
+            in.time = t;
+            in.q = toVec3(q);
+            in.u = toVec3(u);
+            Excitations e;
+            c.computeExcitations(in, e);
+            return e;
+        }, py::arg("t"), py::arg("q"), py::arg("u"))
+        .def("breakpoints", [](const Controller& c, double t0, double t1) {
+            std::vector<Kink> kinks;
+            c.breakpoints(t0, t1, kinks);
+            py::list out;
+            for (const Kink& k : kinks) out.append(py::make_tuple(k.time, k.slope_jump));
+            return out;
+        }, "The kinks in (t0, t1]: (time, the six excitation slopes' jumps).");
 
     py::class_<ConstantExcitation, Controller, std::shared_ptr<ConstantExcitation>>(m, "ConstantExcitation")
         .def(py::init<const Excitations&>(), py::arg("excitation"));
@@ -77,9 +60,9 @@ void bindControllers(py::module_& m) {
 
     py::class_<PrescribedExcitation, Controller, std::shared_ptr<PrescribedExcitation>>(m, "PrescribedExcitation")
         .def(py::init([](const DoubleArray& t, const DoubleArray& e) {
-                 if (t.ndim() != 1) throw std::invalid_argument("time_s must be 1-D");
+                 if (t.ndim() != 1) throw py::value_error("time_s must be 1-D");
                  if (e.ndim() != 2 || e.shape(1) != kNumMuscles || e.shape(0) != t.shape(0))
-                     throw std::invalid_argument("excitation must have shape (len(time_s), 6)");
+                     throw py::value_error("excitation must have shape (len(time_s), 6)");
                  return std::make_shared<PrescribedExcitation>(std::vector<double>(t.data(), t.data() + t.size()),
                                                                std::vector<double>(e.data(), e.data() + e.size()));
              }),

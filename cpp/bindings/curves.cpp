@@ -1,26 +1,23 @@
-#include "bindings.h"
-
+// The Millard curves of a compiled model, evaluable on arrays.
 #include <cmath>
 #include <vector>
 
-#include "eyesim/curves.h"
+#include "bindings.h"
+#include "eyesim/model/curves.h"
 
 namespace eyesim_py {
 
 using namespace eyesim;
 
 namespace {
-// Elementwise over an array of any shape.
+// Elementwise over an array of any shape (the Python layer checks finiteness).
 py::array_t<double> evaluate(const SmoothSegmentedCurve& c, const DoubleArray& x, int order) {
-    if (order < 0 || order > 2) throw std::invalid_argument("order must be 0, 1 or 2");
+    if (order < 0 || order > 2) throw py::value_error("order must be 0, 1 or 2");
     std::vector<py::ssize_t> shape(x.shape(), x.shape() + x.ndim());
     py::array_t<double> y(shape);
     const double* in = x.data();
     double* out = y.mutable_data();
-    for (py::ssize_t j = 0; j < x.size(); ++j) {
-        if (!std::isfinite(in[j])) throw std::invalid_argument("curve argument must be finite");
-        out[j] = c.derivative(in[j], order);
-    }
+    for (py::ssize_t j = 0; j < x.size(); ++j) out[j] = c.derivative(in[j], order);
     return y;
 }
 }  // namespace
@@ -32,10 +29,11 @@ void bindCurves(py::module_& m) {
         .def("derivative", &evaluate, py::arg("x"), py::arg("order") = 1)
         .def_property_readonly("domain", [](const SmoothSegmentedCurve& c) { return py::make_tuple(c.xBegin(), c.xEnd()); })
         .def_property_readonly("num_sections", &SmoothSegmentedCurve::numSections);
-    m.def("active_force_length_curve", &activeForceLengthCurve);
-    m.def("passive_force_length_curve", &passiveForceLengthCurve);
-    m.def("force_velocity_curve", &forceVelocityCurve);
-    m.def("resolved_passive_parameters", &resolvedPassiveParameters);
+    m.def("muscle_curves", [](const EyeModel& model, int muscle) {
+        if (muscle < 0 || muscle >= kNumMuscles) throw py::value_error("muscle index must be in [0, 6)");
+        const MuscleCurves& c = model.curves(muscle);
+        return py::make_tuple(c.active_force_length, c.passive_force_length, c.force_velocity);
+    }, py::arg("model"), py::arg("muscle"), "The (active force-length, passive force-length, force-velocity) curves.");
 }
 
 }  // namespace eyesim_py

@@ -1,13 +1,12 @@
-#include "bindings.h"
-
+// simulate(): options in, numpy arrays out (the result's storage adopted, not
+// copied). The run releases the GIL; Ctrl-C (in the main thread) and a
+// CancelToken (from any thread) stop it within one step.
+#include <atomic>
 #include <chrono>
-#include <cmath>
 
+#include "bindings.h"
 #include "callback.h"
-#include "eyesim/controller.h"
-#include "eyesim/dynamics.h"
-#include "eyesim/simulation.h"
-#include "eyesim/statics.h"
+#include "eyesim/driver/simulate.h"
 
 namespace eyesim_py {
 
@@ -15,55 +14,85 @@ using namespace eyesim;
 
 namespace {
 
-py::array_t<double> rows(const std::vector<double>& v, py::ssize_t n, py::ssize_t width) {
-    py::array_t<double> a({n, width});
-    std::copy(v.begin(), v.begin() + n * width, a.mutable_data());
-    return a;
-}
+struct CancelToken {
+    std::atomic<bool> flag{false};
+};
 
-py::dict simulate(const Parameters& p, std::shared_ptr<const Controller> controller, double duration,
-                  double output_step, double accuracy, const std::string& integrator,
+py::dict simulate(std::shared_ptr<const EyeModel> model, std::shared_ptr<const Controller> controller, double duration,
+                  double output_step, double accuracy, const std::string& engine, const std::string& integrator,
                   const std::array<double, 3>& initial_q, const std::array<double, 3>& initial_u,
-                  const std::array<double, kNumMuscles>& initial_activation) {
+                  const std::array<double, kNumMuscles>& initial_activation, long max_steps, bool outputs,
+                  std::shared_ptr<CancelToken> cancel) {
     SimulationOptions o;
     o.duration = duration;
     o.output_step = output_step;
     o.accuracy = accuracy;
+    o.engine = engine;
     o.integrator = integrator;
     o.initial_q = toVec3(initial_q);
     o.initial_u = toVec3(initial_u);
     o.initial_activation = initial_activation;
+    o.max_steps = max_steps;
+    o.outputs = outputs;
     validate(o);
-    validate(p);
+    // a callback gets an error slot of its own for this run
+    std::shared_ptr<const CallbackController> callback;
+    if (auto cb = std::dynamic_pointer_cast<const CallbackController>(controller)) {
+        callback = cb->forRun();
+        controller = callback;
+    }
+    // signals reach Python only in the main thread and with the GIL: look
+    // every 50 ms of wall time, the cancel flag at every step
+    std::unique_ptr<py::error_already_set> signal;
+    auto next = std::chrono::steady_clock::now();
+    o.interrupted = [&]() {
+        if (cancel && cancel->flag.load(std::memory_order_relaxed)) return true;
+        const auto now = std::chrono::steady_clock::now();
+        if (now < next) return false;
+        next = now + std::chrono::milliseconds(50);
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) {
+            signal = std::make_unique<py::error_already_set>();
+            return true;
+        }
+        return false;
+    };
     SimulationResult r;
-    auto callback = std::dynamic_pointer_cast<const CallbackController>(controller);
     try {
         py::gil_scoped_release release;
-        r = eyesim::simulate(p, std::move(controller), o);
+        r = eyesim::simulate(std::move(model), std::move(controller), o);
     } catch (const std::exception&) {
         if (callback) callback->rethrowPending();  // the Python exception, not our wrapper
         throw;
     }
+    if (signal) throw *signal;
     if (callback) callback->rethrowPending();
-    const py::ssize_t n = static_cast<py::ssize_t>(r.time.size());
+    const py::ssize_t n = r.samples, m = kNumMuscles;
     py::dict out;
-    out["time"] = py::array_t<double>(n, r.time.data());
-    out["q"] = rows(r.q, n, 3);
-    out["u"] = rows(r.u, n, 3);
-    out["tissue_torque"] = rows(r.tissue_torque, n, 3);
-    out["activation"] = rows(r.activation, n, kNumMuscles);
-    out["excitation"] = rows(r.excitation, n, kNumMuscles);
-    out["force"] = rows(r.force, n, kNumMuscles);
-    out["fiber_length"] = rows(r.fiber_length, n, kNumMuscles);
-    out["fiber_velocity"] = rows(r.fiber_velocity, n, kNumMuscles);
-    out["path_length"] = rows(r.path_length, n, kNumMuscles);
-    if (r.has_desired) {
-        out["desired_q"] = rows(r.desired_q, n, 3);
-        out["desired_u"] = rows(r.desired_u, n, 3);
+    out["time"] = adopt(std::move(r.time), {n});
+    out["q"] = adopt(std::move(r.q), {n, 3});
+    out["u"] = adopt(std::move(r.u), {n, 3});
+    out["activation"] = adopt(std::move(r.activation), {n, m});
+    out["excitation"] = adopt(std::move(r.excitation), {n, m});
+    if (outputs) {
+        out["tissue_torque"] = adopt(std::move(r.tissue_torque), {n, 3});
+        out["force"] = adopt(std::move(r.force), {n, m});
+        out["fiber_length"] = adopt(std::move(r.fiber_length), {n, m});
+        out["fiber_velocity"] = adopt(std::move(r.fiber_velocity), {n, m});
+        out["path_length"] = adopt(std::move(r.path_length), {n, m});
     }
-    out["steps"] = r.steps;
-    out["step_attempts"] = r.step_attempts;
-    out["rhs_evaluations"] = r.rhs_evaluations;
+    if (r.has_desired) {
+        out["desired_q"] = adopt(std::move(r.desired_q), {n, 3});
+        out["desired_u"] = adopt(std::move(r.desired_u), {n, 3});
+    }
+    py::dict stats;
+    stats["engine"] = r.engine;
+    stats["integrator"] = r.integrator;
+    stats["steps"] = r.steps;
+    stats["rejected_steps"] = r.rejected_steps;
+    stats["rhs_evaluations"] = r.rhs_evaluations;
+    stats["jacobian_evaluations"] = r.jacobian_evaluations;
+    out["stats"] = stats;
     out["failure"] = r.failure;
     return out;
 }
@@ -71,59 +100,21 @@ py::dict simulate(const Parameters& p, std::shared_ptr<const Controller> control
 }  // namespace
 
 void bindSimulation(py::module_& m) {
-    m.def("evaluate_muscles", [](const Parameters& p, const std::array<double, 3>& q, const std::array<double, 3>& u,
-                                 const std::array<double, kNumMuscles>& a) {
-        validate(p);
-        for (int k = 0; k < 3; ++k)
-            if (!std::isfinite(q[k]) || !std::isfinite(u[k])) throw std::invalid_argument("q and u must be finite");
-        for (double x : a)
-            if (!(x >= 0 && x <= 1)) throw std::invalid_argument("activation must be in [0, 1]");
-        const MuscleEvaluation e = evaluateMuscles(p, toVec3(q), toVec3(u), a);
-        py::array_t<double> gf({kNumMuscles, 3});
-        for (int i = 0; i < kNumMuscles; ++i)
-            for (int k = 0; k < 3; ++k) gf.mutable_at(i, k) = e.generalized_force[i][k];
-        py::dict out;
-        out["tension"] = py::array_t<double>(kNumMuscles, e.tension.data());
-        out["generalized_force"] = gf;
-        out["lengthening_speed"] = py::array_t<double>(kNumMuscles, e.lengthening_speed.data());
-        return out;
+    py::class_<CancelToken, std::shared_ptr<CancelToken>>(m, "CancelToken", "Stops the runs that hold it, from any thread.")
+        .def(py::init<>())
+        .def("cancel", [](CancelToken& t) { t.flag.store(true); })
+        .def_property_readonly("cancelled", [](const CancelToken& t) { return t.flag.load(); });
+    m.def("resolved_engine", [](const std::string& engine, const std::string& integrator) {
+        SimulationOptions o;
+        o.engine = engine;
+        o.integrator = integrator;
+        return resolvedEngine(o);
     });
-
-    m.def("time_derivatives", [](const Parameters& p, std::shared_ptr<const Controller> c, long n) {
-        // Wall time of one right-hand-side evaluation of the closed-form plant
-        // (for bench/kernels.py; measured in C++ so Python's overhead is not in it).
-        if (!c) throw std::invalid_argument("controller must not be None");
-        if (n < 1 || n > 100000000) throw std::invalid_argument("n must be in [1, 1e8]");
-        const PlantModel model(p);
-        double x[kStateSize] = {0.1, -0.05, 0.02, 1.0, -0.5, 0.2, 0.1, 0.2, 0.1, 0.05, 0.02, 0.03};
-        double xd[kStateSize];
-        double sink = 0;
-        py::gil_scoped_release release;
-        const auto t0 = std::chrono::steady_clock::now();
-        for (long k = 0; k < n; ++k) {
-            x[0] = 0.1 + 1e-9 * static_cast<double>(k % 7);  // defeat hoisting
-            plantDerivatives(model, *c, 0.3, x, xd);
-            sink += xd[3];
-        }
-        const auto t1 = std::chrono::steady_clock::now();
-        volatile double keep = sink;
-        (void)keep;
-        return std::chrono::duration<double>(t1 - t0).count() / static_cast<double>(n);
-    }, py::arg("parameters"), py::arg("controller"), py::arg("n"));
-
-    m.def("static_fixation", [](const Parameters& p, const std::array<double, 3>& q) {
-        const StaticFixation f = staticFixation(p, toVec3(q));
-        py::dict out;
-        out["activation"] = py::array_t<double>(kNumMuscles, f.activation.data());
-        out["force"] = py::array_t<double>(kNumMuscles, f.force.data());
-        out["residual"] = py::array_t<double>(3, &f.residual[0]);
-        out["cost"] = f.cost;
-        return out;
-    }, py::arg("parameters"), py::arg("q"));
-
-    m.def("simulate", &simulate, py::arg("parameters"), py::arg("controller"), py::arg("duration"),
-          py::arg("output_step"), py::arg("accuracy"), py::arg("integrator"), py::arg("initial_q"),
-          py::arg("initial_u"), py::arg("initial_activation"));
+    m.def("output_times", &outputTimes, py::arg("duration"), py::arg("output_step"));
+    m.def("simulate", &simulate, py::arg("model"), py::arg("controller"), py::arg("duration"), py::arg("output_step"),
+          py::arg("accuracy"), py::arg("engine"), py::arg("integrator"), py::arg("initial_q"), py::arg("initial_u"),
+          py::arg("initial_activation"), py::arg("max_steps") = 0, py::arg("outputs") = true,
+          py::arg("cancel") = nullptr);
 }
 
 }  // namespace eyesim_py

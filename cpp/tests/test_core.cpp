@@ -1,10 +1,13 @@
-// C++ unit tests of the core pieces, independent of Python (run by ctest, one
-// ctest entry per group: `eyesim_tests GROUP`).
+// C++ unit tests of the core, independent of Python (run by ctest, one ctest
+// entry per group: `eyesim_tests GROUP`). Every derivative is checked against
+// central differences of the function it differentiates; the two engines
+// against each other; the integrators against analytic solutions.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <functional>
 #include <map>
+#include <random>
 #include <string>
 
 #include "eyesim/eyesim.h"
@@ -16,10 +19,25 @@ void check(bool ok, const std::string& what) {
     if (!ok) { ++failures; std::printf("FAIL: %s\n", what.c_str()); }
 }
 void near(double a, double b, double tol, const std::string& what) {
-    check(std::abs(a - b) <= tol, what + " (" + std::to_string(a) + " vs " + std::to_string(b) + ")");
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " (%.17g vs %.17g)", a, b);
+    check(std::abs(a - b) <= tol, what + buf);
 }
 using namespace eyesim;
+using SimTK::Mat33;
 using SimTK::Vec3;
+
+std::mt19937 rng(12345);
+double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+Vec3 randomVec(double a) { return Vec3(uniform(-a, a), uniform(-a, a), uniform(-a, a)); }
+
+EyeModelPtr upatModel(WrapArc rule = WrapArc::Geodesic) {
+    Parameters p = upat();
+    p.wrap_arc = rule;
+    return std::make_shared<const EyeModel>(p);
+}
+
+// -- curves ------------------------------------------------------------------
 
 void curves() {
     const MuscleCurves c = MuscleCurves::build(upat().muscles[LR]);
@@ -36,30 +54,133 @@ void curves() {
         near(c.active_force_length.derivative(x, 1),
              (c.active_force_length.value(x + h) - c.active_force_length.value(x - h)) / (2 * h), 1e-6, "fL slope");
     }
+    // the fast inversion (Hermite start, two Newton steps) against the
+    // safeguarded iteration to round-off, on dense grids of random curves
+    double worstValue = 0, worstSlope = 0;
+    int tried = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        ActiveForceLengthParameters a;
+        a.min_norm_active_fiber_length = uniform(0.3, 0.6);
+        a.transition_norm_fiber_length = uniform(0.65, 0.9);
+        a.max_norm_active_fiber_length = uniform(1.3, 2.0);
+        a.shallow_ascending_slope = uniform(0.0, 0.9) / (1 - a.transition_norm_fiber_length);
+        PassiveForceLengthParameters p;
+        p.strain_at_zero_force = uniform(-0.3, 0.1);
+        p.strain_at_one_norm_force = p.strain_at_zero_force + uniform(0.1, 0.8);
+        p.curviness = uniform(0.0, 1.0);
+        ForceVelocityParameters f;
+        f.concentric_curviness = uniform(0.0, 1.0);
+        f.eccentric_curviness = uniform(0.0, 1.0);
+        f.isometric_slope = uniform(1.5, 8.0);
+        std::vector<SmoothSegmentedCurve> built;
+        try {
+            built = {activeForceLengthCurve(a), passiveForceLengthCurve(p), forceVelocityCurve(f)};
+        } catch (const std::invalid_argument&) {
+            continue;  // a combination OpenSim refuses too
+        }
+        ++tried;
+        for (const SmoothSegmentedCurve& curve : built) {
+            for (int j = 0; j <= 3000; ++j) {
+                const double x = curve.xBegin() + (curve.xEnd() - curve.xBegin()) * j / 3000.0;
+                double y, dy, yr, dyr;
+                curve.evaluate(x, y, dy);
+                curve.referenceEvaluate(x, yr, dyr);
+                // both stop within a few ulps of x: y differs by about slope * ulps
+                worstValue = std::max(worstValue, std::abs(y - yr) / (1 + std::abs(dyr)));
+                worstSlope = std::max(worstSlope, std::abs(dy - dyr) / (1 + std::abs(dyr)));
+            }
+        }
+    }
+    check(tried >= 20, "enough random curves built (" + std::to_string(tried) + ")");
+    near(worstValue, 0, 1e-14, "fast curve inversion: values to round-off (relative to 1 + slope)");
+    near(worstSlope, 0, 1e-12, "fast curve inversion: slopes to round-off");
 }
 
+// -- paths -------------------------------------------------------------------
+
 void paths() {
-    const Parameters p = upat();
-    const Vec3 q(0.21, -0.17, 0.06);
-    for (int i = 0; i < kNumMuscles; ++i)
+    const double rho = 0.012;
+    // straight and antipodal cases in closed form
+    {
+        PathState s;
+        const Vec3 O(-0.03, 0, 0), P(0, 0.02, 0), r(0.02, 0.02, 0);
+        evaluatePath(pulleySide(O, P, rho), r, pathEnd(r.norm(), rho), rho, WrapArc::Geodesic, 1, s);
+        check(!s.wrapping, "a path that clears the sphere does not wrap");
+        near(s.length, std::sqrt(0.03 * 0.03 + 0.02 * 0.02) + 0.02, 1e-15, "straight length");
+        const double d = 0.02;
+        const Vec3 O2(-0.05, 0, 0), P2(0, d, 0), r2(0, -d, 0);
+        evaluatePath(pulleySide(O2, P2, rho), r2, pathEnd(d, rho), rho, WrapArc::Geodesic, 1, s);
+        const double a = std::acos(rho / d);
+        near(s.geodesic_length, std::hypot(0.05, d) + 2 * std::sqrt(d * d - rho * rho) + rho * (SimTK::Pi - 2 * a),
+             1e-15, "antipodal wrap: two tangents and the arc between the cones");
+        // chord 2 r sin(0.25) = 5.94 mm: five chords
+        near(arcLength(rho, 0.5, WrapArc::OpenSimChords), 5 * 2 * rho * std::sin(0.5 / 10), 1e-15,
+             "chord rule N = floor(chord / 1 mm)");
+    }
+    // gradients and Hessian blocks in P and r against central differences of
+    // the path function, for straight and wrapped random paths
+    int wrapped = 0, straight = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const WrapArc rule = trial % 2 ? WrapArc::OpenSimChords : WrapArc::Geodesic;
+        const Vec3 O = randomVec(0.04);
+        const Vec3 P = randomVec(0.03), r = randomVec(0.03);
+        if (P.norm() < rho * 1.05 || r.norm() < rho * 1.05) continue;
+        auto eval = [&](const Vec3& Pp, const Vec3& rp, int order) {
+            PathState s;
+            evaluatePath(pulleySide(O, Pp, rho), rp, pathEnd(rp.norm(), rho), rho, rule, order, s);
+            return s;
+        };
+        const PathState s = eval(P, r, 2);
+        (s.wrapping ? wrapped : straight)++;
+        const double h = 1e-7;
         for (int k = 0; k < 3; ++k) {
-            Vec3 dq(0);
-            dq[k] = 1e-6;
-            const double fd = -(muscleKinematics(p, i, q + dq).length - muscleKinematics(p, i, q - dq).length) / 2e-6;
-            near(muscleKinematics(p, i, q).moment_arms[k], fd, 1e-9, std::string("moment arm ") + muscleName(i));
+            Vec3 e(0);
+            e[k] = h;
+            const PathState rp = eval(P, r + e, 2), rm = eval(P, r - e, 2);
+            const PathState pp = eval(P + e, r, 2), pm = eval(P - e, r, 2);
+            if (rp.wrapping != s.wrapping || rm.wrapping != s.wrapping || pp.wrapping != s.wrapping ||
+                pm.wrapping != s.wrapping || std::floor(rp.arc_angle * 1e3) != std::floor(rm.arc_angle * 1e3))
+                continue;  // on the wrap boundary, or a chord count jump
+            near(s.dL_dr[k], (rp.geodesic_length - rm.geodesic_length) / (2 * h), 1e-7, "dL/dr");
+            near(s.dL_dP[k], (pp.geodesic_length - pm.geodesic_length) / (2 * h), 1e-7, "dL/dP");
+            near(s.dRule_dr[k], (rp.length - rm.length) / (2 * h), 1e-7, "d(rule length)/dr");
+            near(s.dRule_dP[k], (pp.length - pm.length) / (2 * h), 1e-7, "d(rule length)/dP");
+            for (int j = 0; j < 3; ++j) {
+                const double tol = 1e-5 * (1 + std::abs(s.d2L_drr(j, k)));
+                near(s.d2L_drr(j, k), (rp.dL_dr[j] - rm.dL_dr[j]) / (2 * h), tol, "d2L/dr2");
+                near(s.d2L_dPP(j, k), (pp.dL_dP[j] - pm.dL_dP[j]) / (2 * h), 1e-5 * (1 + std::abs(s.d2L_dPP(j, k))),
+                     "d2L/dP2");
+                near(s.d2L_dPr(j, k), (rp.dL_dP[j] - rm.dL_dP[j]) / (2 * h), 1e-5 * (1 + std::abs(s.d2L_dPr(j, k))),
+                     "d2L/dP dr");
+            }
         }
-    const PathGeometry g = musclePath(Vec3(-0.03, 0, 0), Vec3(0, 0.02, 0), Vec3(0.02, 0.02, 0), 0.012, WrapArc::Geodesic);
-    check(!g.wrapping, "a path that clears the sphere does not wrap");
-    near(g.length, std::sqrt(0.03 * 0.03 + 0.02 * 0.02) + 0.02, 1e-15, "straight length");
-    // a half-turn around the sphere: two tangents and a half circle minus the cone angles
-    const double r = 0.012, d = 0.02;
-    const PathGeometry w = musclePath(Vec3(-0.05, 0, 0), Vec3(0, d, 0), Vec3(0, -d, 0), r, WrapArc::Geodesic);
-    const double a = std::acos(r / d);
-    near(w.geodesic_length, std::hypot(0.05, d) + 2 * std::sqrt(d * d - r * r) + r * (SimTK::Pi - 2 * a), 1e-15,
-         "antipodal wrap");
-    // chord 2 r sin(0.25) = 5.94 mm: five chords
-    near(arcLength(r, 0.5, WrapArc::OpenSimChords), 5 * 2 * r * std::sin(0.5 / 10), 1e-15, "chord rule N = floor(chord / 1 mm)");
+    }
+    check(wrapped > 50 && straight > 50, "both path kinds exercised");
+
+    // moment arms: -dL/dq of the released paths
+    const EyeModelPtr m = upatModel();
+    EyeData d, dp, dm;
+    for (int trial = 0; trial < 20; ++trial) {
+        const Vec3 q = randomVec(0.6);
+        evaluateKinematics(*m, q, Vec3(0), 2, d);
+        for (int k = 0; k < 3; ++k) {
+            Vec3 e(0);
+            e[k] = 1e-6;
+            evaluateKinematics(*m, q + e, Vec3(0), 2, dp);
+            evaluateKinematics(*m, q - e, Vec3(0), 2, dm);
+            for (int i = 0; i < kNumMuscles; ++i) {
+                if (dp.muscle[i].path.wrapping != dm.muscle[i].path.wrapping) continue;
+                near(d.muscle[i].moment_arm[k], -(dp.muscle[i].path.length - dm.muscle[i].path.length) / 2e-6, 1e-9,
+                     std::string("moment arm = -dL/dq: ") + muscleName(i));
+                for (int j = 0; j < 3; ++j)
+                    near(d.muscle[i].hessian(j, k), -(dp.muscle[i].moment_arm[j] - dm.muscle[i].moment_arm[j]) / 2e-6,
+                         1e-7, std::string("path Hessian in q: ") + muscleName(i));
+            }
+        }
+    }
 }
+
+// -- muscles -----------------------------------------------------------------
 
 void muscles() {
     const Parameters p = upat();
@@ -67,83 +188,446 @@ void muscles() {
     near(activationRate(p.muscles[0], 0.5, 2.0), activationRate(p.muscles[0], 0.5, 1.0), 0, "excitation clamped above");
     near(activationRate(p.muscles[0], 0.5, -1.0), activationRate(p.muscles[0], 0.5, 0.0), 0, "excitation clamped below");
     near(activationRate(p.muscles[0], 1.0, 0.0), -1.0 * (0.5 + 1.5) / 0.005, 1e-9, "deactivation rate at a = 1");
+    for (int trial = 0; trial < 50; ++trial) {
+        const double a = uniform(0, 1), u = uniform(-0.2, 1.2), h = 1e-7;
+        if (std::abs(u - a) < 1e-5) continue;
+        double da, du;
+        activationRatePartials(p.muscles[1], a, u, da, du);
+        near(da, (activationRate(p.muscles[1], a + h, u) - activationRate(p.muscles[1], a - h, u)) / (2 * h),
+             1e-4 * (1 + std::abs(da)), "d(adot)/da");
+        if (u > 1e-5 && u < 1 - 1e-5)
+            near(du, (activationRate(p.muscles[1], a, u + h) - activationRate(p.muscles[1], a, u - h)) / (2 * h),
+                 1e-4 * (1 + std::abs(du)), "d(adot)/du");
+    }
     const MuscleCurves c = MuscleCurves::build(p.muscles[MR]);
     const FiberState f = fiberState(p.muscles[MR], c, 0.0038 + 0.04084, 0.0, 0.5);
     near(f.tension, 1.574 * (0.5 + c.passive_force_length.value(1.0)), 1e-12, "isometric tension at optimal length");
+    for (int trial = 0; trial < 50; ++trial) {
+        const double L = uniform(0.035, 0.06), v = uniform(-0.3, 0.3), a = uniform(0, 1), h = 1e-8;
+        const FiberState s = fiberState(p.muscles[MR], c, L, v, a);
+        near(s.dtension_dlength,
+             (fiberState(p.muscles[MR], c, L + h, v, a).tension - fiberState(p.muscles[MR], c, L - h, v, a).tension) / (2 * h),
+             1e-4 * (1 + std::abs(s.dtension_dlength)), "dT/dL");
+        near(s.dtension_dspeed,
+             (fiberState(p.muscles[MR], c, L, v + h, a).tension - fiberState(p.muscles[MR], c, L, v - h, a).tension) / (2 * h),
+             1e-4 * (1 + std::abs(s.dtension_dspeed)), "dT/dv");
+        near(s.dtension_dactivation,
+             (fiberState(p.muscles[MR], c, L, v, a + 1e-6).tension - fiberState(p.muscles[MR], c, L, v, a - 1e-6).tension) / 2e-6,
+             1e-6, "dT/da");
+    }
     near(tissueTorque(p.tissue, 0.2, -1.0), -2.225e-3 * 0.2 - 34.53e-3 * 0.008 + 2e-3, 1e-15, "tissue torque");
 }
 
-// The EyePlant on Simbody and the closed-form plant give the same derivatives.
-void dynamics() {
-    const Parameters p = upat();
-    auto ctrl = std::make_shared<FixationController>(-0.2, 0.1, 10.0, 0.0);
-    SimTK::MultibodySystem system;
-    SimTK::SimbodyMatterSubsystem matter(system);
-    SimTK::GeneralForceSubsystem forces(system);
-    EyePlant eye(matter, forces, matter.Ground(), SimTK::Transform(), p);
-    eye.setController(ctrl);
-    SimTK::State s = system.realizeTopology();
-    const double x[kStateSize] = {0.15, -0.1, 0.05, 2.0, -1.0, 0.5, 0.1, 0.3, 0.2, 0.05, 0.4, 0.01};
-    eye.setCoordinates(s, Vec3(x[0], x[1], x[2]));
-    eye.setSpeeds(s, Vec3(x[3], x[4], x[5]));
-    for (int i = 0; i < kNumMuscles; ++i) eye.setActivation(s, i, x[6 + i]);
-    s.setTime(0.01);
-    system.realize(s, SimTK::Stage::Acceleration);
-    double xd[kStateSize];
-    plantDerivatives(PlantModel(p), *ctrl, 0.01, x, xd);
-    for (int k = 0; k < 3; ++k)
-        near(eye.globe().getOneUDot(s, k), xd[3 + k], 1e-9 * (1 + std::abs(xd[3 + k])), "udot: Simbody = closed form");
-    for (int i = 0; i < kNumMuscles; ++i)
-        near(forces.getZDot(s)[i], xd[6 + i], 1e-9, "activation rate: Simbody = closed form");
+// -- the kernel: dynamics, its Jacobian, the engines --------------------------
+
+// A random state: gaze within +-35 deg, speeds up to 10 rad/s, activations in [0, 1].
+void randomState(double* x) {
+    const Vec3 q = randomVec(0.6), u = randomVec(10);
+    for (int k = 0; k < 3; ++k) {
+        x[kQ + k] = q[k];
+        x[kU + k] = u[k];
+    }
+    for (int i = 0; i < kNumMuscles; ++i) x[kActivation + i] = uniform(0.02, 0.98);
 }
 
-// On a moving head the element's forces sum to zero and the path only sees
-// the relative rotation.
-void embedding() {
+void jacobianAgainstDifferences(EyeEngine& engine, const std::string& what) {
+    constexpr int n = kStateSize;
+    double worst = 0, worstT = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        double x[n], J[n * n], ft[n], fp[n], fm[n];
+        randomState(x);
+        const double t = uniform(0.0, 0.6);
+        engine.jacobian(t, x, J, ft);
+        for (int j = 0; j < n; ++j) {
+            const double h = 1e-6;
+            double xp[n], xm[n];
+            std::memcpy(xp, x, sizeof x);
+            std::memcpy(xm, x, sizeof x);
+            xp[j] += h;
+            xm[j] -= h;
+            engine.derivatives(t, xp, fp);
+            engine.derivatives(t, xm, fm);
+            for (int i = 0; i < n; ++i) {
+                const double fd = (fp[i] - fm[i]) / (2 * h);
+                const double scale = 1 + std::abs(fd);
+                // kinks (wrap onset, chord count, PD sign, clamps) make some
+                // differences one-sided; they are rare at random states
+                worst = std::max(worst, std::min(std::abs(J[i * n + j] - fd) / scale, 1.0));
+            }
+        }
+        engine.derivatives(t + 1e-7, x, fp);
+        engine.derivatives(t - 1e-7, x, fm);
+        for (int i = 0; i < n; ++i) worstT = std::max(worstT, std::abs(ft[i] - (fp[i] - fm[i]) / 2e-7) / (1 + std::abs(ft[i])));
+    }
+    near(worst, 0, 1e-5, what + ": df/dx = central differences");
+    near(worstT, 0, 1e-5, what + ": df/dt = central differences");
+}
+
+void dynamics() {
+    // the exact Jacobian of the closed-form right-hand side, open and closed loop
+    auto table = std::make_shared<PrescribedExcitation>(
+        std::vector<double>{0.0, 0.3, 0.61}, std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.9, 0.0, 0.5, 0.7, 0.1, 0.3,
+                                                                 0.2, 0.6, 0.4, 0.1, 0.3, 0.9});
+    auto fixation = std::make_shared<FixationController>(-0.2, 0.1, 10.0, 0.3);
+    for (WrapArc rule : {WrapArc::Geodesic, WrapArc::OpenSimChords}) {
+        const std::string tag = rule == WrapArc::Geodesic ? " (geodesic)" : " (chords)";
+        ClosedFormEngine open(upatModel(rule), table);
+        jacobianAgainstDifferences(open, "closed form, prescribed excitation" + tag);
+        ClosedFormEngine closed(upatModel(rule), fixation);
+        jacobianAgainstDifferences(closed, "closed form, PD controller" + tag);
+    }
+    // the PD controller's analytic partials against the generic differences
+    {
+        ControlInput in;
+        in.time = 0.31;
+        in.q = Vec3(-0.05, 0.02, 0.01);
+        in.u = Vec3(1.0, -0.5, 0.2);
+        ExcitationPartials exact, fd;
+        fixation->computeExcitationPartials(in, exact);
+        fixation->Controller::computeExcitationPartials(in, fd);
+        for (int i = 0; i < kNumMuscles; ++i) {
+            near(exact.dt[i], fd.dt[i], 1e-5 * (1 + std::abs(fd.dt[i])), "PD partial in t");
+            for (int k = 0; k < 3; ++k) {
+                near(exact.dq(i, k), fd.dq(i, k), 1e-6, "PD partial in q");
+                near(exact.du(i, k), fd.du(i, k), 1e-6, "PD partial in u");
+            }
+        }
+    }
+    // the Simbody engine's derivatives (Simbody's multibody mechanics applied
+    // to the kernel's spatial forces) equal the closed form's
+    SimbodyEngine sb(upatModel(), fixation);
+    ClosedFormEngine cf(upatModel(), fixation);
+    double worst = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+        double x[kStateSize], a[kStateSize], b[kStateSize];
+        randomState(x);
+        const double t = uniform(0, 0.6);
+        sb.derivatives(t, x, a);
+        cf.derivatives(t, x, b);
+        for (int i = 0; i < kStateSize; ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / (1 + std::abs(b[i])));
+    }
+    near(worst, 0, 1e-11, "derivatives: Simbody engine = closed form");
+    // and the generalized force of each muscle from its spatial forces = -T dL/dq
     SimTK::MultibodySystem system;
     SimTK::SimbodyMatterSubsystem matter(system);
     SimTK::GeneralForceSubsystem forces(system);
-    SimTK::Body::Rigid headBody(SimTK::MassProperties(4.0, Vec3(0), SimTK::UnitInertia(0.02)));
-    SimTK::MobilizedBody::Ball head(matter.Ground(), SimTK::Transform(), headBody, SimTK::Transform());
-    EyePlant eye(matter, forces, head, SimTK::Transform(Vec3(0.07, 0.05, 0.03)), upat());
+    SimbodyEye eye(matter, forces, matter.Ground(), SimTK::Transform(), upat());
     SimTK::State s = system.realizeTopology();
-    head.setQToFitRotation(s, SimTK::Rotation(0.4, Vec3(0.3, 1, 0.2)));
-    head.setUToFitAngularVelocity(s, Vec3(1, -2, 0.5));
-    eye.setCoordinates(s, Vec3(0.1, -0.2, 0.05));
-    for (int i = 0; i < kNumMuscles; ++i) eye.setActivation(s, i, 0.3);
+    eye.setCoordinates(s, Vec3(0.2, -0.3, 0.1));
+    for (int i = 0; i < kNumMuscles; ++i) eye.setActivation(s, i, 0.1 * (i + 1));
     system.realize(s, SimTK::Stage::Dynamics);
-    near(eye.pathLength(s, LR), muscleKinematics(upat(), LR, Vec3(0.1, -0.2, 0.05)).length, 1e-15,
-         "length depends on the eye-in-head rotation only");
-    near(eye.lengtheningSpeed(s, SR), 0.0, 1e-15, "a still eye in a turning head does not stretch its muscles");
+    for (int i = 0; i < kNumMuscles; ++i)
+        for (int k = 0; k < 3; ++k)
+            near(eye.muscleGeneralizedForce(s, i)[k], eye.force(s, i) * eye.momentArm(s, i, k), 1e-14,
+                 "spatial forces give T r");
 }
+
+// On a moving head the element's forces only see the eye-in-head rotation:
+// the generalized forces on the eye's coordinates equal those of the same
+// eye under Ground (a force applied in the wrong frame would not).
+void embedding() {
+    const Vec3 q(0.1, -0.2, 0.05), u(0.5, -1.0, 2.0);
+    auto build = [&](bool turned, SimTK::Vector& generalized, double& lengthLR, double& speedSR) {
+        SimTK::MultibodySystem system;
+        SimTK::SimbodyMatterSubsystem matter(system);
+        SimTK::GeneralForceSubsystem forces(system);
+        SimTK::Body::Rigid headBody(SimTK::MassProperties(4.0, Vec3(0), SimTK::UnitInertia(0.02)));
+        SimTK::MobilizedBody::Ball head(matter.Ground(), SimTK::Transform(), headBody, SimTK::Transform());
+        SimbodyEye eye(matter, forces, head, SimTK::Transform(Vec3(0.07, 0.05, 0.03)), upat());
+        SimTK::State s = system.realizeTopology();
+        if (turned) head.setQToFitRotation(s, SimTK::Rotation(0.4, Vec3(0.3, 1, 0.2)));
+        eye.setCoordinates(s, q);
+        eye.setSpeeds(s, u);
+        for (int i = 0; i < kNumMuscles; ++i) eye.setActivation(s, i, 0.3);
+        system.realize(s, SimTK::Stage::Dynamics);
+        SimTK::Vector_<SimTK::SpatialVec> bodyForces = system.getRigidBodyForces(s, SimTK::Stage::Dynamics);
+        SimTK::Vector mobility = system.getMobilityForces(s, SimTK::Stage::Dynamics);
+        matter.multiplyBySystemJacobianTranspose(s, bodyForces, generalized);
+        generalized += mobility;
+        // keep only the eye's three
+        SimTK::Vector out(3);
+        for (int k = 0; k < 3; ++k) out[k] = generalized[eye.globe().getFirstUIndex(s) + k];
+        generalized = out;
+        lengthLR = eye.pathLength(s, LR);
+        speedSR = eye.lengtheningSpeed(s, SR);
+        // the forces on the head and globe together sum to zero (no external force)
+        SimTK::SpatialVec total(Vec3(0), Vec3(0));
+        for (int b = 0; b < matter.getNumBodies(); ++b) total[1] += bodyForces[b][1];
+        check(total[1].norm() < 1e-12, "the element's forces sum to zero");
+    };
+    SimTK::Vector g0, g1;
+    double L0, L1, v0, v1;
+    build(false, g0, L0, v0);
+    build(true, g1, L1, v1);
+    for (int k = 0; k < 3; ++k) near(g1[k], g0[k], 1e-14, "generalized force independent of the head's pose");
+    near(L1, L0, 1e-15, "length depends on the eye-in-head rotation only");
+    near(v1, v0, 1e-15, "speed depends on the eye-in-head motion only");
+    EyeData d;
+    evaluateKinematics(*upatModel(), q, u, 1, d);
+    near(L0, d.muscle[LR].path.length, 1e-15, "SimbodyEye length = kernel");
+}
+
+// -- integrators -------------------------------------------------------------
+
+// x' = A x + sin(t) with a stiff and a slow mode: exact solution known.
+class LinearTest : public OdeSystem {
+public:
+    explicit LinearTest(double stiff) : lambda_(stiff) {}
+    int size() const override { return 2; }
+    void derivatives(double t, const double* x, double* xd) override {
+        xd[0] = -x[0] + std::sin(t);
+        xd[1] = lambda_ * (x[1] - std::cos(t)) - std::sin(t);
+    }
+    void jacobian(double t, const double*, double* J, double* ft) override {
+        J[0] = -1; J[1] = 0; J[2] = 0; J[3] = lambda_;
+        ft[0] = std::cos(t);
+        ft[1] = lambda_ * std::sin(t) - std::cos(t);
+    }
+    // x0 = (0, 1): x1 = cos t exactly (Prothero-Robinson), x0 = (sin t - cos t + e^-t) / 2
+    static void exact(double t, double* x) {
+        x[0] = 0.5 * (std::sin(t) - std::cos(t) + std::exp(-t));
+        x[1] = std::cos(t);
+    }
+
+private:
+    double lambda_;
+};
+
+// x' = A x with A = S diag(-1 ... -1000) S^-1, S = Q U (Q a product of plane
+// rotations, U unit upper triangular with large entries): stable, strongly
+// coupled and far from normal, so that the Rosenbrock matrix
+// I / (gamma h) - A needs row interchanges at several elimination steps.
+class CoupledTest : public OdeSystem {
+public:
+    CoupledTest() {
+        double Q[36] = {0}, U[36] = {0}, Ui[36] = {0};
+        for (int i = 0; i < 6; ++i) Q[i * 6 + i] = U[i * 6 + i] = 1;
+        std::mt19937 g(7);
+        std::uniform_real_distribution<double> angle(0, 6.28), entry(-3, 3);
+        for (int r = 0; r < 30; ++r) {
+            const int a = static_cast<int>(g() % 6), b = static_cast<int>((a + 1 + g() % 5) % 6);
+            const double th = angle(g), c = std::cos(th), s = std::sin(th);
+            for (int i = 0; i < 6; ++i) {
+                const double qa = Q[i * 6 + a], qb = Q[i * 6 + b];
+                Q[i * 6 + a] = c * qa - s * qb;
+                Q[i * 6 + b] = s * qa + c * qb;
+            }
+        }
+        for (int i = 0; i < 6; ++i)
+            for (int j = i + 1; j < 6; ++j) U[i * 6 + j] = entry(g);
+        for (int j = 0; j < 6; ++j)  // U^-1 column by column, back substitution
+            for (int i = 5; i >= 0; --i) {
+                double v = (i == j) ? 1.0 : 0.0;
+                for (int k = i + 1; k < 6; ++k) v -= U[i * 6 + k] * Ui[k * 6 + j];
+                Ui[i * 6 + j] = v;
+            }
+        const double lambda[6] = {-1, -3, -10, -50, -300, -1000};
+        double S[36] = {0}, Si[36] = {0};  // S = Q U, S^-1 = U^-1 Q^T
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j)
+                for (int k = 0; k < 6; ++k) {
+                    S[i * 6 + j] += Q[i * 6 + k] * U[k * 6 + j];
+                    Si[i * 6 + j] += Ui[i * 6 + k] * Q[j * 6 + k];
+                }
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j) {
+                A_[i * 6 + j] = 0;
+                for (int k = 0; k < 6; ++k) A_[i * 6 + j] += S[i * 6 + k] * lambda[k] * Si[k * 6 + j];
+            }
+    }
+    int size() const override { return 6; }
+    void derivatives(double, const double* x, double* xd) override {
+        for (int i = 0; i < 6; ++i) {
+            xd[i] = 0;
+            for (int j = 0; j < 6; ++j) xd[i] += A_[i * 6 + j] * x[j];
+        }
+    }
+    void jacobian(double, const double*, double* J, double* ft) override {
+        for (int i = 0; i < 36; ++i) J[i] = A_[i];
+        for (int i = 0; i < 6; ++i) ft[i] = 0;
+    }
+
+private:
+    double A_[36];
+};
+
+void integrators() {
+    {
+        CoupledTest f;
+        const double x0[6] = {1, -1, 0.5, 0.2, 0, 2};
+        Rodas4 r(f, 1e-6);
+        Dopri5 d(f, 1e-12);
+        r.initialize(0, x0);
+        d.initialize(0, x0);
+        while (r.time() < 2.0) r.step(2.0);
+        while (d.time() < 2.0) d.step(2.0);
+        double worst = 0;
+        for (int i = 0; i < 6; ++i) worst = std::max(worst, std::abs(r.state()[i] - d.state()[i]) / (1 + std::abs(d.state()[i])));
+        near(worst, 0, 1e-5, "rodas4 on a coupled system whose iteration matrix needs pivoting");
+        // a wrong linear solve still converges (the error control shrinks the
+        // step until it does): the step count shows it
+        check(r.stats().steps < 160, "rodas4 takes steps set by the slow modes (" + std::to_string(r.stats().steps) +
+                                        " steps, dopri5 " + std::to_string(d.stats().steps) + ")");
+    }
+    // convergence order: the global error at fixed steps h and h/2 (each
+    // step cut to h by t_stop under a loose tolerance)
+    auto globalError = [](const char* which, double h) {
+        LinearTest f(-1.0);
+        std::unique_ptr<Stepper> s;
+        if (std::string(which) == "rodas4") s = std::make_unique<Rodas4>(f, 1e-1);
+        else s = std::make_unique<Dopri5>(f, 1e-1);
+        const double x0[2] = {0.0, 1.0};
+        s->initialize(0.0, x0);
+        // a loose tolerance: every step is cut to h (but the first few, which
+        // start small and grow)
+        for (int k = 1; k * h < 2.0 + 1e-12; ++k)
+            while (s->time() < k * h - 1e-12) s->step(k * h);
+        double ex[2];
+        LinearTest::exact(2.0, ex);
+        return std::max(std::abs(s->state()[0] - ex[0]), std::abs(s->state()[1] - ex[1]));
+    };
+    const double r4 = globalError("rodas4", 0.1) / globalError("rodas4", 0.05);
+    check(r4 > 12 && r4 < 20, "rodas4 converges at order 4 (error ratio " + std::to_string(r4) + " ~ 16)");
+    const double r5 = globalError("dopri5", 0.2) / globalError("dopri5", 0.1);
+    check(r5 > 25 && r5 < 45, "dopri5 converges at order 5 (error ratio " + std::to_string(r5) + " ~ 32)");
+
+    // stiff: lambda = -1e6 is L-stable territory. RODAS4 takes steps set by
+    // the slow mode and stays on cos(t); dense output 3rd order in between.
+    {
+        LinearTest f(-1e6);
+        Rodas4 s(f, 1e-8);
+        const double x0[2] = {0.0, 1.0};
+        s.initialize(0.0, x0);
+        double worst = 0;
+        while (s.time() < 5.0) {
+            s.step(5.0);
+            double ex[2];
+            LinearTest::exact(s.time(), ex);
+            worst = std::max(worst, std::abs(s.state()[1] - ex[1]));
+        }
+        check(s.stats().steps < 400, "rodas4 is not limited by the stiff mode (" + std::to_string(s.stats().steps) + " steps)");
+        near(worst, 0, 1e-7, "rodas4 stays on the smooth solution of a stiff problem");
+    }
+    // dense output of both against the exact solution inside steps
+    for (const char* which : {"rodas4", "dopri5"}) {
+        LinearTest f(-50.0);
+        std::unique_ptr<Stepper> s;
+        if (std::string(which) == "rodas4") s = std::make_unique<Rodas4>(f, 1e-10);
+        else s = std::make_unique<Dopri5>(f, 1e-10);
+        const double x0[2] = {0.0, 1.0};
+        s->initialize(0.0, x0);
+        double worst = 0, tPrev = 0;
+        while (s->time() < 1.0) {
+            s->step(1.0);
+            for (double th : {0.2, 0.5, 0.8}) {
+                const double t = tPrev + th * (s->time() - tPrev);
+                double xi[2], ex[2];
+                s->interpolate(t, xi);
+                LinearTest::exact(t, ex);
+                worst = std::max(worst, std::max(std::abs(xi[0] - ex[0]), std::abs(xi[1] - ex[1])));
+            }
+            tPrev = s->time();
+        }
+        near(worst, 0, 1e-8, std::string(which) + " dense output within the tolerance");
+    }
+}
+
+// -- the driver ----------------------------------------------------------------
 
 void simulation() {
-    auto ctrl = std::make_shared<FixationController>(0.0, 0.0, SimTK::convertDegreesToRadians(600.0), 0.5);
+    auto ctrl = std::make_shared<FixationController>(-0.26, 0.0, SimTK::convertDegreesToRadians(600.0), 0.1);
     SimulationOptions o;
-    o.duration = 0.2;
-    for (const char* integ : {"rk-merson", "dopri5"}) {
-        o.integrator = integ;
-        const SimulationResult r = simulate(upat(), ctrl, o);
-        check(r.failure.empty(), std::string("simulation succeeds: ") + integ);
-        double worst = 0;
-        for (double v : r.q) worst = std::max(worst, std::abs(v));
-        check(worst < 1e-4, std::string("zero target stays near primary position: ") + integ);
-        near(r.time[1], 1e-3, 1e-15, "first output at one output step");
-    }
+    o.duration = 0.3;
+    o.accuracy = 1e-9;
+    // the same integrator on both engines: agreement to round-off
+    o.integrator = "dopri5";
+    o.engine = "closed_form";
+    const SimulationResult a = simulate(upat(), ctrl, o);
+    o.engine = "simbody";
+    const SimulationResult b = simulate(upat(), ctrl, o);
+    check(a.failure.empty() && b.failure.empty(), "dopri5 runs on both engines");
+    double worst = 0;
+    for (std::size_t j = 0; j < a.q.size(); ++j) worst = std::max(worst, std::abs(a.q[j] - b.q[j]));
+    near(worst, 0, 1e-11, "closed form = Simbody engine with dopri5");
+    o.integrator = "rodas4";
+    const SimulationResult c = simulate(upat(), ctrl, o);
+    o.engine = "closed_form";
+    const SimulationResult d = simulate(upat(), ctrl, o);
+    worst = 0;
+    for (std::size_t j = 0; j < c.q.size(); ++j) worst = std::max(worst, std::abs(c.q[j] - d.q[j]));
+    near(worst, 0, 1e-10, "closed form = Simbody engine with rodas4");
+    worst = 0;
+    for (std::size_t j = 0; j < c.q.size(); ++j) worst = std::max(worst, std::abs(a.q[j] - d.q[j]));
+    near(worst, 0, 1e-7, "rodas4 = dopri5 at accuracy 1e-9");
+    o.engine = "simbody";
+    o.integrator = "rk-merson";
+    const SimulationResult e = simulate(upat(), ctrl, o);
+    worst = 0;
+    for (std::size_t j = 0; j < e.q.size(); ++j) worst = std::max(worst, std::abs(e.q[j] - d.q[j]));
+    near(worst, 0, 1e-6, "Simbody's rk-merson with dense output = rodas4");
+    near(d.time[1], 1e-3, 1e-15, "first output at one output step");
+
+    // a grid that does not divide the duration still reports the end
+    o.engine = "closed_form";
+    o.integrator = "rodas4";
+    o.duration = 0.0105;
+    const SimulationResult g = simulate(upat(), ctrl, o);
+    near(g.time.back(), 0.0105, 0, "the last sample is at the duration");
+    check(g.samples == 12, "samples at 0, 1, ..., 10 ms and 10.5 ms");
+
+    // failures keep what was recorded; budgets stop a run
+    o.duration = 0.3;
+    o.max_steps = 5;
+    const SimulationResult budget = simulate(upat(), ctrl, o);
+    check(budget.failure.find("max_steps") != std::string::npos, "the step budget stops the run");
+    check(budget.samples >= 1 && budget.samples < 301, "and the samples so far are kept");
+    o.max_steps = 0;
+    bool threw = false;
+    try {
+        o.engine = "closed_form";
+        o.integrator = "rk-merson";
+        simulate(upat(), ctrl, o);
+    } catch (const std::invalid_argument&) { threw = true; }
+    check(threw, "Simbody's integrators refuse the closed-form engine");
+
     Parameters bad = upat();
     bad.muscles[2].optimal_fiber_length = -1;
-    bool threw = false;
+    threw = false;
     try { validate(bad); } catch (const std::invalid_argument&) { threw = true; }
     check(threw, "invalid parameters throw");
-    const StaticFixation f = staticFixation(upat(), Vec3(0.15, 0.05, 0));
-    check(f.residual.norm() < 1e-12, "static fixation balances");
 }
+
+// A controller that reads the Simbody state is refused by the closed form.
+class ReadsState : public Controller {
+public:
+    void computeExcitations(const ControlInput&, Excitations& out) const override { out = {}; }
+    bool needsSimbodyState() const override { return true; }
+};
+
+void statics() {
+    const EyeModel m(upat());
+    const Vec3 q(0.15, 0.05, 0.0);
+    const StaticFixation f = staticFixation(m, q);
+    // independently of the solver: the isometric forces and the tissue balance
+    // (evaluated by the kernel at u = 0 with these activations)
+    double x[kStateSize] = {q[0], q[1], q[2], 0, 0, 0};
+    for (int i = 0; i < kNumMuscles; ++i) x[kActivation + i] = f.activation[i];
+    EyeData d;
+    double xdot[kStateSize];
+    evaluateDynamics(m, x, f.activation, d, xdot);
+    for (int k = 0; k < 3; ++k) near(xdot[kU + k], 0, 1e-9, "static fixation: the globe does not accelerate");
+    bool threw = false;
+    try { ClosedFormEngine e(std::make_shared<const EyeModel>(upat()), std::make_shared<ReadsState>()); }
+    catch (const std::invalid_argument&) { threw = true; }
+    check(threw, "the closed form refuses a controller that reads the Simbody state");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::map<std::string, std::function<void()>> groups = {
         {"curves", curves}, {"paths", paths}, {"muscles", muscles}, {"dynamics", dynamics},
-        {"embedding", embedding}, {"simulation", simulation}};
+        {"embedding", embedding}, {"integrators", integrators}, {"simulation", simulation}, {"statics", statics}};
     for (const auto& [name, fn] : groups)
         if (argc < 2 || name == argv[1]) fn();
     std::printf("%d passed, %d failed\n", checks - failures, failures);

@@ -19,6 +19,8 @@ namespace {
 class VestibuloOcularReflex : public eyesim::Controller {
 public:
     explicit VestibuloOcularReflex(SimTK::MobilizedBody::Pin neck) : neck_(neck) {}
+    // it reads the neck's state: only a Simbody system can run it
+    bool needsSimbodyState() const override { return true; }
     void computeExcitations(const eyesim::ControlInput& in, eyesim::Excitations& out) const override {
         double yaw = 0, rate = 0;
         if (in.state) {  // the head's yaw and angular velocity: the vestibular signal
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
     MobilizedBody::Pin neck(matter.Ground(), Transform(zToY, Vec3(0)), headBody, Transform(zToY, Vec3(0)));
     Motion::Sinusoid(neck, Motion::Position, amplitude, 2 * Pi * frequency, 0.0);
     // The right eye sits in the head, in front of and above the neck.
-    eyesim::EyePlant eye(matter, forces, neck, Transform(Vec3(0.08, 0.10, 0.03)), eyesim::upat());
+    eyesim::SimbodyEye eye(matter, forces, neck, Transform(Vec3(0.08, 0.10, 0.03)), eyesim::upat());
     eye.setController(std::make_shared<VestibuloOcularReflex>(neck));
 
     State state = system.realizeTopology();

@@ -1,5 +1,6 @@
-// A saccade of the eye plant built by hand in a Simbody system: the EyePlant
-// under Ground, the released model's fixation controller, RK-Merson.
+// A saccade of the eye built by hand in a Simbody system: a SimbodyEye under
+// Ground, the released model's fixation controller, Simbody's RK-Merson at a
+// tight accuracy (what the Python API gives to the same accuracy).
 //
 //   saccade [horizontal_deg vertical_deg velocity_deg_s]
 // prints "t add_abd sup_inf inc_exc" every 10 ms and a final line "final ...".
@@ -18,14 +19,14 @@ int main(int argc, char** argv) {
     MultibodySystem system;
     SimbodyMatterSubsystem matter(system);
     GeneralForceSubsystem forces(system);
-    eyesim::EyePlant eye(matter, forces, matter.Ground(), Transform(), eyesim::upat());
+    eyesim::SimbodyEye eye(matter, forces, matter.Ground(), Transform(), eyesim::upat());
     eye.setController(std::make_shared<eyesim::FixationController>(h, v, speed, 0.5));
 
     State state = system.realizeTopology();
     eye.setActivationsToEquilibrium(state);  // a = u(0): no start-up jerk
 
     RungeKuttaMersonIntegrator integ(system);
-    integ.setAccuracy(1e-6);
+    integ.setAccuracy(1e-9);
     integ.setAllowInterpolation(false);
     integ.initialize(state);
     for (int k = 1; k <= 1000; ++k) {

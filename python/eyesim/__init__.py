@@ -6,7 +6,7 @@ Coordinates: add_abd (+ adduction), sup_inf (+ elevation), inc_exc
 (+ excyclotorsion for this right eye). Muscles: LR, MR, SR, IR, SO, IO.
 """
 
-from .batch import BatchError, simulate_many
+from .batch import simulate_many
 from .controllers import (
     CallbackController,
     ConstantExcitation,
@@ -28,10 +28,10 @@ from .model import (
     PassiveForceLength,
     Tissue,
 )
-from .errors import ModelError
+from .errors import BatchError, ModelError, SimulationError
 from .osim import load_osim
 from .results import Result
-from .simulation import SimulationError, simulate
+from .simulation import ENGINES, INTEGRATORS, simulate
 from .statics import Fixation, static_fixation
 
 __version__ = "0.1.0"

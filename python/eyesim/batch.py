@@ -10,30 +10,18 @@ import time
 from concurrent.futures import Executor, Future, ThreadPoolExecutor, as_completed
 from typing import Any, Sequence
 
+from . import _core
 from .controllers import as_controller
+from .errors import BatchError
 from .model import Model
 from .results import Result
 from .simulation import check_options, simulate
 
-
-class BatchError(RuntimeError):
-    """Some runs of a batch failed. ``results`` holds every run in input order
-    (None where it failed); ``failures`` is a list of (index, model,
-    controller, exception)."""
-
-    def __init__(self, results: list[Result | None], failures: list[tuple[int, Model, Any, BaseException]]) -> None:
-        lines = [f"{len(failures)} of {len(results)} runs failed:"]
-        for i, _m, c, e in failures[:10]:
-            lines.append(f"  run {i} ({c!r}): {type(e).__name__}: {e}")
-        if len(failures) > 10:
-            lines.append(f"  ... and {len(failures) - 10} more")
-        super().__init__("\n".join(lines))
-        self.results = results
-        self.failures = failures
+__all__ = ["simulate_many", "BatchError"]
 
 
-def _run(model: Model, controller: Any, duration_s: float, options: dict[str, Any]) -> Result:
-    return simulate(model, controller, duration_s=duration_s, **options)
+def _run(model: Model, controller: Any, duration_s: float, options: dict[str, Any], cancel: Any = None) -> Result:
+    return simulate(model, controller, duration_s=duration_s, _cancel=cancel, **options)
 
 
 def simulate_many(
@@ -72,13 +60,17 @@ def simulate_many(
         check_options(m, duration_s, **simulate_options)
     own = executor is None
     pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    # our own threads stop mid-run when the batch is interrupted; an external
+    # executor's workers (other processes) cannot share the token
+    cancel = _core.CancelToken() if own else None
     results: list[Result | None] = [None] * len(ctrls)
     failures: list[tuple[int, Model, Any, BaseException]] = []
     bar = _Progress(len(ctrls)) if progress else None
+    futures: dict[Future, int] = {}
     try:
-        futures: dict[Future, int] = {}
         for i, (m, c) in enumerate(zip(models, ctrls)):
-            futures[pool.submit(_run, m, c, duration_s, simulate_options)] = i
+            args = (m, c, duration_s, simulate_options) + ((cancel,) if own else ())
+            futures[pool.submit(_run, *args)] = i
         for f in as_completed(futures):
             i = futures[f]
             try:
@@ -87,11 +79,18 @@ def simulate_many(
                 failures.append((i, models[i], ctrls[i], exc))
             if bar:
                 bar.update()
+    except BaseException:
+        # Ctrl-C (or any error here): drop the queue, stop the runs in progress
+        if cancel is not None:
+            cancel.cancel()
+        for f in futures:
+            f.cancel()
+        raise
     finally:
         if bar:
             bar.close()
         if own:
-            pool.shutdown(wait=True)
+            pool.shutdown(wait=True, cancel_futures=True)
     if failures:
         failures.sort(key=lambda x: x[0])
         raise BatchError(results, failures)

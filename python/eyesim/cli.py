@@ -10,7 +10,8 @@ import numpy as np
 
 from .controllers import FixationController, GazePlan
 from .model import Model
-from .simulation import SimulationError, simulate
+from .errors import SimulationError
+from .simulation import simulate
 from .statics import static_fixation
 
 

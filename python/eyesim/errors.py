@@ -1,5 +1,50 @@
-"""eyesim's own exceptions."""
+"""eyesim's own exceptions, all in one place."""
+
+from __future__ import annotations
+
+from typing import Any
 
 
 class ModelError(ValueError):
     """A model (or model file) describes physics eyesim does not support, or is malformed."""
+
+
+class SimulationError(RuntimeError):
+    """The integration failed. ``partial`` holds the result up to the last good
+    output sample; ``time`` (s) and ``q``, ``u`` (rad, rad/s) are that sample's."""
+
+    def __init__(self, message: str, partial: Any) -> None:
+        import numpy as np
+
+        self.reason = message
+        self.partial = partial
+        n = len(partial.time) if partial is not None else 0
+        self.time = float(partial.time[-1]) if n else float("nan")
+        self.q = partial.q[-1].copy() if n else None
+        self.u = partial.u[-1].copy() if n else None
+        state = "" if self.q is None else (f"; last good state at t = {self.time:g} s: q = {np.round(self.q, 6).tolist()} rad, "
+                                           f"u = {np.round(self.u, 4).tolist()} rad/s")
+        super().__init__(message + state)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # survives a process pool: rebuilt from the reason and the partial result
+        return (SimulationError, (self.reason, self.partial))
+
+
+class BatchError(RuntimeError):
+    """Some runs of a batch failed. ``results`` holds every run in input order
+    (None where it failed); ``failures`` is a list of (index, model,
+    controller, exception)."""
+
+    def __init__(self, results: list[Any], failures: list[tuple[int, Any, Any, BaseException]]) -> None:
+        lines = [f"{len(failures)} of {len(results)} runs failed:"]
+        for i, _m, c, e in failures[:10]:
+            lines.append(f"  run {i} ({c!r}): {type(e).__name__}: {e}")
+        if len(failures) > 10:
+            lines.append(f"  ... and {len(failures) - 10} more")
+        super().__init__("\n".join(lines))
+        self.results = results
+        self.failures = failures
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (BatchError, (self.results, self.failures))

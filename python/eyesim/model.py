@@ -7,7 +7,7 @@ x anterior, y superior, z lateral (right eye), origin at the globe centre.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
@@ -22,16 +22,22 @@ WrapArc = Literal["geodesic", "opensim_chords"]
 
 Vec3 = tuple[float, float, float]
 
+# Every default comes from the C++ parameter structs (the one copy of them);
+# tests hold the field lists equal.
+_DEFAULTS: dict[str, dict[str, float]] = _core.defaults()
+_AFL, _PFL, _FV = (_DEFAULTS[k] for k in ("active_force_length", "passive_force_length", "force_velocity"))
+_MUSCLE, _GLOBE, _TISSUE = (_DEFAULTS[k] for k in ("muscle", "globe", "tissue"))
+
 
 @dataclass(frozen=True)
 class ActiveForceLength:
     """OpenSim ActiveForceLengthCurve parameters (normalized fiber lengths)."""
 
-    min_norm_active_fiber_length: float = 0.55
-    transition_norm_fiber_length: float = 0.7
-    max_norm_active_fiber_length: float = 1.8
-    shallow_ascending_slope: float = 2.4
-    minimum_value: float = 0.0
+    min_norm_active_fiber_length: float = _AFL["min_norm_active_fiber_length"]
+    transition_norm_fiber_length: float = _AFL["transition_norm_fiber_length"]
+    max_norm_active_fiber_length: float = _AFL["max_norm_active_fiber_length"]
+    shallow_ascending_slope: float = _AFL["shallow_ascending_slope"]
+    minimum_value: float = _AFL["minimum_value"]
 
 
 @dataclass(frozen=True)
@@ -39,42 +45,43 @@ class PassiveForceLength:
     """OpenSim FiberForceLengthCurve parameters; 0 means OpenSim's default
     (stiffness at low force 0.2, at one norm force 2 / (e1 - e0), curviness 0.75)."""
 
-    strain_at_zero_force: float = -0.18
-    strain_at_one_norm_force: float = 0.4
-    stiffness_at_low_force: float = 0.0
-    stiffness_at_one_norm_force: float = 0.0
-    curviness: float = 0.0
+    strain_at_zero_force: float = _PFL["strain_at_zero_force"]
+    strain_at_one_norm_force: float = _PFL["strain_at_one_norm_force"]
+    stiffness_at_low_force: float = _PFL["stiffness_at_low_force"]
+    stiffness_at_one_norm_force: float = _PFL["stiffness_at_one_norm_force"]
+    curviness: float = _PFL["curviness"]
 
 
 @dataclass(frozen=True)
 class ForceVelocity:
     """OpenSim ForceVelocityCurve parameters (its defaults)."""
 
-    concentric_slope_at_vmax: float = 0.0
-    concentric_slope_near_vmax: float = 0.25
-    isometric_slope: float = 5.0
-    eccentric_slope_at_vmax: float = 0.0
-    eccentric_slope_near_vmax: float = 0.15
-    max_eccentric_velocity_force_multiplier: float = 1.4
-    concentric_curviness: float = 0.6
-    eccentric_curviness: float = 0.9
+    concentric_slope_at_vmax: float = _FV["concentric_slope_at_vmax"]
+    concentric_slope_near_vmax: float = _FV["concentric_slope_near_vmax"]
+    isometric_slope: float = _FV["isometric_slope"]
+    eccentric_slope_at_vmax: float = _FV["eccentric_slope_at_vmax"]
+    eccentric_slope_near_vmax: float = _FV["eccentric_slope_near_vmax"]
+    max_eccentric_velocity_force_multiplier: float = _FV["max_eccentric_velocity_force_multiplier"]
+    concentric_curviness: float = _FV["concentric_curviness"]
+    eccentric_curviness: float = _FV["eccentric_curviness"]
 
 
 @dataclass(frozen=True)
 class Muscle:
-    """One extraocular muscle: path points (m) and Millard parameters."""
+    """One extraocular muscle: path points (m, head frame; the insertion at
+    primary position) and Millard parameters."""
 
     name: str
     origin: Vec3
     pulley: Vec3
     insertion: Vec3
     wrap_sphere: str = "recti"
-    max_isometric_force: float = 1.0  # N
-    optimal_fiber_length: float = 0.04  # m
-    tendon_slack_length: float = 0.005  # m, rigid tendon
-    max_contraction_velocity: float = 4.0  # optimal fiber lengths per second
-    activation_time_constant: float = 0.005  # s
-    deactivation_time_constant: float = 0.005  # s
+    max_isometric_force: float = _MUSCLE["max_isometric_force"]  # N
+    optimal_fiber_length: float = _MUSCLE["optimal_fiber_length"]  # m
+    tendon_slack_length: float = _MUSCLE["tendon_slack_length"]  # m, rigid tendon
+    max_contraction_velocity: float = _MUSCLE["max_contraction_velocity"]  # optimal fiber lengths per second
+    activation_time_constant: float = _MUSCLE["activation_time_constant"]  # s
+    deactivation_time_constant: float = _MUSCLE["deactivation_time_constant"]  # s
     active_force_length: ActiveForceLength = ActiveForceLength()
     passive_force_length: PassiveForceLength = PassiveForceLength()
     force_velocity: ForceVelocity = ForceVelocity()
@@ -82,9 +89,11 @@ class Muscle:
 
 @dataclass(frozen=True)
 class Globe:
-    radius: float = 0.012  # m
-    mass: float = 0.0075  # kg
-    inertia: float = 0.0  # kg m^2 about any axis; 0: a solid sphere, 2/5 m r^2
+    """The globe: a solid sphere unless ``inertia`` is given."""
+
+    radius: float = _GLOBE["radius"]  # m
+    mass: float = _GLOBE["mass"]  # kg
+    inertia: float = _GLOBE["inertia"]  # kg m^2 about any axis; 0: a solid sphere, 2/5 m r^2
 
     @property
     def moment_of_inertia(self) -> float:
@@ -98,9 +107,9 @@ class Globe:
 class Tissue:
     """Passive orbital tissue torque on each coordinate: -kp q - kc q^3 - kd qdot."""
 
-    linear_stiffness: float = 2.225e-3  # N m / rad
-    cubic_stiffness: float = 34.53e-3  # N m / rad^3 (the released model: 34.5297e-4)
-    damping: float = 2e-3  # N m s / rad
+    linear_stiffness: float = _TISSUE["linear_stiffness"]  # N m / rad
+    cubic_stiffness: float = _TISSUE["cubic_stiffness"]  # N m / rad^3 (the released model: 34.5297e-4)
+    damping: float = _TISSUE["damping"]  # N m s / rad
 
 
 def _replace(obj: Any, what: str, changes: dict[str, Any]) -> Any:
@@ -127,7 +136,6 @@ class Model:
     coordinate_ranges: tuple[tuple[float, float], ...] = ((-0.698132, 0.698132), (-0.698132, 0.698132),
                                                           (-0.174533, 0.174533))
     default_q: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, e.g. a model file's default values
-    _parameters: Any = field(init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         if tuple(m.name for m in self.muscles) != MUSCLE_NAMES:
@@ -143,10 +151,30 @@ class Model:
         for m in self.muscles:
             if m.wrap_sphere not in WRAP_SPHERES:
                 raise ValueError(f"{m.name}.wrap_sphere must be one of {WRAP_SPHERES}, not {m.wrap_sphere!r}")
-        object.__setattr__(self, "_parameters", _to_core(self))
+            for name in ("origin", "pulley", "insertion"):
+                _check_point(getattr(m, name), f"{m.name}.{name}")
+        # checks every value (cheaply: nothing is built); the compiled model
+        # is built on first use
+        _core.validate(self._core_parameters())
+
+    def _core_parameters(self) -> dict[str, Any]:
+        """The physics the C++ core needs, as plain data."""
+        return {"globe": dataclasses.asdict(self.globe), "muscles": [dataclasses.asdict(m) for m in self.muscles],
+                "tissue": dataclasses.asdict(self.tissue), "wrap_sphere_radius": tuple(self.wrap_sphere_radius),
+                "wrap_arc": self.wrap_arc}
+
+    @property
+    def _compiled(self) -> Any:
+        """The C++ EyeModel (curves and path constants built once), cached on
+        this immutable object."""
+        c = self.__dict__.get("_compiled_model")
+        if c is None:
+            c = _core.EyeModel(self._core_parameters())
+            object.__setattr__(self, "_compiled_model", c)
+        return c
 
     def __reduce__(self) -> tuple[Any, ...]:
-        # the C++ parameters are rebuilt (and re-validated) on unpickling
+        # the compiled model is rebuilt on first use after unpickling
         return (Model, (self.globe, self.muscles, self.tissue, self.wrap_sphere_radius, self.wrap_arc,
                         self.coordinate_ranges, self.default_q))
 
@@ -155,7 +183,7 @@ class Model:
     def upat(cls) -> "Model":
         """The model of Filip, Stanev & Moustakas (2018): paper parameters, SO
         path and vmax as in the released OpenSim model, kc = 34.53e-3."""
-        return _from_core(_core.upat())
+        return _model_from_plain(_core.upat())
 
     def with_muscle(self, name: str, **changes: Any) -> "Model":
         """A copy with muscle ``name``'s parameters changed."""
@@ -205,7 +233,7 @@ class Model:
         """``path_length`` (..., 6) m, ``moment_arm`` (..., 6, 3) m and
         ``wrapping`` (..., 6) bool at gazes ``q`` (..., 3) rad."""
         flat, lead = as_gazes(q, "q")
-        out = _core.kinematics(self._parameters, flat)
+        out = _core.kinematics(self._compiled, flat)
         return {
             "path_length": out["path_length"].reshape(lead + (6,)),
             "moment_arm": out["moment_arm"].reshape(lead + (6, 3)),
@@ -214,11 +242,13 @@ class Model:
 
     def path_lengths(self, q: Any) -> np.ndarray:
         """Muscle-tendon path lengths (..., 6) in m."""
-        return self.kinematics(q)["path_length"]
+        flat, lead = as_gazes(q, "q")
+        return _core.path_lengths(self._compiled, flat).reshape(lead + (6,))
 
     def moment_arms(self, q: Any) -> np.ndarray:
         """Moment arms (..., 6, 3) in m, OpenSim's sign: r = -dL/dq."""
-        return self.kinematics(q)["moment_arm"]
+        flat, lead = as_gazes(q, "q")
+        return _core.moment_arms(self._compiled, flat).reshape(lead + (6, 3))
 
     def is_wrapping(self, q: Any) -> np.ndarray:
         """Whether each path touches its wrap sphere (..., 6)."""
@@ -230,12 +260,12 @@ class Model:
         fu, lead_u = as_gazes(u, "u")
         if lead_u != lead:
             raise ValueError(f"q and u must have the same shape, got {lead + (3,)} and {lead_u + (3,)}")
-        return _core.lengthening_speeds(self._parameters, fq, fu).reshape(lead + (6,))
+        return _core.lengthening_speeds(self._compiled, fq, fu).reshape(lead + (6,))
 
     def muscle_forces(self, q: Any, u: Any = (0.0, 0.0, 0.0), activation: Any = (0.0,) * 6) -> dict[str, np.ndarray]:
-        """Evaluate the muscles through the Simbody force element at one state:
-        ``tension`` (6,) N, ``generalized_force`` (6, 3) N m each muscle applies
-        to (add_abd, sup_inf, inc_exc), ``lengthening_speed`` (6,) m/s."""
+        """The muscles at one state (the kernel's evaluation): ``tension`` (6,)
+        N, ``generalized_force`` (6, 3) N m each muscle applies to (add_abd,
+        sup_inf, inc_exc), ``lengthening_speed`` (6,) m/s."""
         fq, lq = as_gazes(q, "q")
         fu, lu = as_gazes(u, "u")
         if lq != () or lu != ():
@@ -243,14 +273,16 @@ class Model:
         a = np.asarray(activation, dtype=float)
         if a.shape != (6,) or not np.all((a >= 0) & (a <= 1)):
             raise ValueError(f"activation must be 6 numbers in [0, 1], got {activation!r}")
-        return _core.evaluate_muscles(self._parameters, tuple(fq[0]), tuple(fu[0]), [float(x) for x in a])
+        d = _core.evaluate_states(self._compiled, fq, fu, a.reshape(1, 6))
+        return {"tension": d["force"][0], "generalized_force": d["force"][0][:, None] * d["moment_arm"][0],
+                "lengthening_speed": d["fiber_velocity"][0]}
 
     def path(self, muscle: str, q: Any = (0.0, 0.0, 0.0)) -> dict[str, Any]:
         """Geometry of one path at one gaze (points in the head frame)."""
         flat, lead = as_gazes(q, "q")
         if lead != ():
             raise ValueError("path() takes a single gaze q of shape (3,)")
-        return _core.path(self._parameters, self.muscle_index(muscle), tuple(flat[0]))
+        return _core.path(self._compiled, self.muscle_index(muscle), tuple(flat[0]))
 
     # -- files -------------------------------------------------------------------
     @classmethod
@@ -307,7 +339,7 @@ class Model:
     def curves(self, muscle: str) -> "MuscleCurves":
         """The muscle's active force-length, passive force-length and
         force-velocity curves, as OpenSim 4.6 builds them."""
-        return MuscleCurves(self._parameters.muscles[self.muscle_index(muscle)])
+        return MuscleCurves(*_core.muscle_curves(self._compiled, self.muscle_index(muscle)))
 
 
 class Curve:
@@ -337,12 +369,12 @@ class Curve:
 
 
 class MuscleCurves:
-    """The three curves of one muscle."""
+    """The three curves of one muscle, as the compiled model holds them."""
 
-    def __init__(self, m: Any) -> None:
-        self.active_force_length = Curve(_core.active_force_length_curve(m.active_force_length), "active_force_length")
-        self.passive_force_length = Curve(_core.passive_force_length_curve(m.passive_force_length), "passive_force_length")
-        self.force_velocity = Curve(_core.force_velocity_curve(m.force_velocity), "force_velocity")
+    def __init__(self, active_force_length: Any, passive_force_length: Any, force_velocity: Any) -> None:
+        self.active_force_length = Curve(active_force_length, "active_force_length")
+        self.passive_force_length = Curve(passive_force_length, "passive_force_length")
+        self.force_velocity = Curve(force_velocity, "force_velocity")
 
 
 # -- plain data (JSON) -------------------------------------------------------------
@@ -395,95 +427,8 @@ def _model_from_plain(d: dict[str, Any]) -> "Model":
                  **({"default_q": tuple(d["default_q"])} if "default_q" in d else {}))
 
 
-# -- conversion to and from the C++ parameters -----------------------------------
-
-def _copy_fields(src: Any, dst: Any, cls: type) -> Any:
-    for f in dataclasses.fields(cls):
-        setattr(dst, f.name, getattr(src, f.name))
-    return dst
-
-
-def _to_core(model: Model) -> Any:
-    p = _core.Parameters()
-    for value, what in [(model.globe.radius, "globe.radius"), (model.globe.mass, "globe.mass"),
-                        (model.globe.inertia, "globe.inertia")]:
-        _check_number(value, what)
-    p.globe = _copy_fields(model.globe, _core.GlobeParameters(), Globe)
-    p.tissue = _copy_fields(model.tissue, _core.TissueParameters(), Tissue)
-    spheres = []
-    for name, radius in zip(WRAP_SPHERES, model.wrap_sphere_radius):
-        s = _core.WrapSphere()
-        s.name, s.radius = name, _check_number(radius, f"wrap sphere {name} radius")
-        spheres.append(s)
-    p.wrap_spheres = spheres
-    muscles = []
-    for m in model.muscles:
-        c = _core.MuscleParameters()
-        for f in dataclasses.fields(Muscle):
-            v = getattr(m, f.name)
-            if f.name in ("origin", "pulley", "insertion"):
-                v = _check_point(v, f"{m.name}.{f.name}")
-            elif f.name == "wrap_sphere":
-                v = WRAP_SPHERES.index(v)
-            elif f.name == "active_force_length":
-                v = _copy_fields(v, _core.ActiveForceLengthParameters(), ActiveForceLength)
-            elif f.name == "passive_force_length":
-                v = _copy_fields(v, _core.PassiveForceLengthParameters(), PassiveForceLength)
-            elif f.name == "force_velocity":
-                v = _copy_fields(v, _core.ForceVelocityParameters(), ForceVelocity)
-            elif f.name != "name":
-                v = _check_number(v, f"{m.name}.{f.name}")
-            setattr(c, f.name, v)
-        muscles.append(c)
-    p.muscles = muscles
-    p.wrap_arc = model.wrap_arc
-    _core.validate(p)  # ValueError naming the field and the allowed range
-    return p
-
-
-def _check_number(v: Any, what: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{what} must be a number, not {type(v).__name__}")
-    if not np.isfinite(v):
-        raise ValueError(f"{what} must be finite, got {v}")
-    return float(v)
-
-
 def _check_point(v: Any, what: str) -> tuple[float, float, float]:
     arr = np.asarray(v, dtype=float)
     if arr.shape != (3,) or not np.all(np.isfinite(arr)):
         raise ValueError(f"{what} must be 3 finite numbers (m), got {v!r}")
     return (float(arr[0]), float(arr[1]), float(arr[2]))
-
-
-def _from_core(p: Any) -> Model:
-    def data(cls: type, src: Any) -> Any:
-        return cls(**{f.name: getattr(src, f.name) for f in dataclasses.fields(cls)})
-
-    muscles = []
-    for c in p.muscles:
-        muscles.append(
-            Muscle(
-                name=c.name,
-                origin=tuple(c.origin),
-                pulley=tuple(c.pulley),
-                insertion=tuple(c.insertion),
-                wrap_sphere=WRAP_SPHERES[c.wrap_sphere],
-                max_isometric_force=c.max_isometric_force,
-                optimal_fiber_length=c.optimal_fiber_length,
-                tendon_slack_length=c.tendon_slack_length,
-                max_contraction_velocity=c.max_contraction_velocity,
-                activation_time_constant=c.activation_time_constant,
-                deactivation_time_constant=c.deactivation_time_constant,
-                active_force_length=data(ActiveForceLength, c.active_force_length),
-                passive_force_length=data(PassiveForceLength, c.passive_force_length),
-                force_velocity=data(ForceVelocity, c.force_velocity),
-            )
-        )
-    return Model(
-        globe=data(Globe, p.globe),
-        muscles=tuple(muscles),
-        tissue=data(Tissue, p.tissue),
-        wrap_sphere_radius=tuple(s.radius for s in p.wrap_spheres),
-        wrap_arc=p.wrap_arc,
-    )

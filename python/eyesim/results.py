@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -20,26 +19,70 @@ OSIM_COORDS = tuple(f"r_eye_{c}" for c in COORDINATE_NAMES)
 _COORD_FIELDS = ("q", "u", "tissue_torque", "desired_q", "desired_u")
 
 
-@dataclass(frozen=True, eq=False)
 class Result:
     """One simulation. Arrays: ``time`` (N,) s; ``q`` (N, 3) rad, ``u`` (N, 3)
-    rad/s, ``tissue_torque`` (N, 3) N m; ``activation``, ``excitation``,
-    ``force`` (N), ``fiber_length``, ``fiber_velocity``, ``path_length`` (m,
-    m/s) each (N, 6); ``desired_q``/``desired_u`` (N, 3) or None."""
+    rad/s; ``activation``, ``excitation`` (N, 6); ``desired_q``/``desired_u``
+    (N, 3) or None; and the muscle outputs ``force`` (N, 6) N,
+    ``fiber_length``, ``fiber_velocity``, ``path_length`` (N, 6) m, m/s, m and
+    ``tissue_torque`` (N, 3) N m. A result of :func:`eyesim.simulate` computes
+    the muscle outputs from its states (one pass of the kernel) the first time
+    one is read. Read-only."""
 
-    time: np.ndarray
-    q: np.ndarray
-    u: np.ndarray
-    tissue_torque: np.ndarray | None
-    activation: np.ndarray | None
-    excitation: np.ndarray | None
-    force: np.ndarray | None
-    fiber_length: np.ndarray | None
-    fiber_velocity: np.ndarray | None
-    path_length: np.ndarray | None
-    desired_q: np.ndarray | None = None
-    desired_u: np.ndarray | None = None
-    stats: dict[str, Any] = field(default_factory=dict)
+    _OUTPUTS = ("force", "fiber_length", "fiber_velocity", "path_length", "tissue_torque")
+    __slots__ = ("time", "q", "u", "activation", "excitation", "desired_q", "desired_u", "stats", "_outputs", "_model")
+
+    def __init__(self, time: np.ndarray, q: np.ndarray, u: np.ndarray, tissue_torque: np.ndarray | None = None,
+                 activation: np.ndarray | None = None, excitation: np.ndarray | None = None,
+                 force: np.ndarray | None = None, fiber_length: np.ndarray | None = None,
+                 fiber_velocity: np.ndarray | None = None, path_length: np.ndarray | None = None,
+                 desired_q: np.ndarray | None = None, desired_u: np.ndarray | None = None,
+                 stats: dict[str, Any] | None = None, model: Any = None) -> None:
+        init = object.__setattr__
+        for name, value in (("time", time), ("q", q), ("u", u), ("activation", activation), ("excitation", excitation),
+                            ("desired_q", desired_q), ("desired_u", desired_u), ("stats", dict(stats or {})),
+                            ("_model", model)):
+            init(self, name, value)
+        init(self, "_outputs", {"force": force, "fiber_length": fiber_length, "fiber_velocity": fiber_velocity,
+                                "path_length": path_length, "tissue_torque": tissue_torque})
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Result is read-only; cannot set {name!r}")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (_rebuild, ({s: getattr(self, s) for s in self.__slots__ if s != "_outputs"}, self._outputs))
+
+    def _output(self, name: str) -> np.ndarray | None:
+        if self._outputs[name] is None and self._model is not None and self.activation is not None:
+            from . import _core
+
+            d = _core.evaluate_states(self._model._compiled, self.q, self.u, self.activation)
+            self._outputs.update({k: d[k] for k in self._OUTPUTS})
+        return self._outputs[name]
+
+    @property
+    def force(self) -> np.ndarray | None:
+        """Muscle tensions (N, 6), N."""
+        return self._output("force")
+
+    @property
+    def fiber_length(self) -> np.ndarray | None:
+        """(N, 6) m."""
+        return self._output("fiber_length")
+
+    @property
+    def fiber_velocity(self) -> np.ndarray | None:
+        """(N, 6) m/s (the lengthening speed of the path: rigid tendons)."""
+        return self._output("fiber_velocity")
+
+    @property
+    def path_length(self) -> np.ndarray | None:
+        """Muscle-tendon path lengths (N, 6), m."""
+        return self._output("path_length")
+
+    @property
+    def tissue_torque(self) -> np.ndarray | None:
+        """Orbital tissue generalized forces (N, 3), N m."""
+        return self._output("tissue_torque")
 
     def coordinate(self, name: str) -> np.ndarray:
         """q of one coordinate (rad)."""
@@ -220,24 +263,22 @@ def _from_sto(path: Path, controls_path: Any, model: Any) -> Result:
         _, cl, cd = read_sto(controls_path)
         ct = cd[:, _column(cl, "time")]
         e = np.column_stack([np.interp(t, ct, cd[:, _column(cl, f"/forceset/{m}", m)]) for m in OSIM_MUSCLES])
-    derived: dict[str, Any] = {f: None for f in ("force", "fiber_length", "fiber_velocity", "path_length",
-                                                 "tissue_torque")}
-    if model is not None:
-        L = model.path_lengths(q)
-        v = model.lengthening_speeds(q, u)
-        tension = np.array([model.muscle_forces(qi, ui, np.clip(ai, 0, 1))["tension"] for qi, ui, ai in zip(q, u, a)])
-        slack = np.array([m.tendon_slack_length for m in model.muscles])
-        tis = model.tissue
-        derived.update(path_length=L, fiber_length=L - slack, fiber_velocity=v, force=tension,
-                       tissue_torque=-tis.linear_stiffness * q - tis.cubic_stiffness * q**3 - tis.damping * u)
-    return Result(time=t, q=q, u=u, activation=a, excitation=e, **derived)
+    # with a model the muscle outputs come from one pass of the kernel over the
+    # whole table when first read (the muscles clamp the activations they use)
+    return Result(time=t, q=q, u=u, activation=a, excitation=e, model=model)
 
 
-def from_core(d: dict[str, Any]) -> Result:
+def _rebuild(slots: dict[str, Any], outputs: dict[str, Any]) -> Result:
+    return Result(time=slots["time"], q=slots["q"], u=slots["u"], activation=slots["activation"],
+                  excitation=slots["excitation"], desired_q=slots["desired_q"], desired_u=slots["desired_u"],
+                  stats=slots["stats"], model=slots["_model"], **outputs)
+
+
+def from_core(d: dict[str, Any], model: Any = None) -> Result:
+    """A Result from the C++ core's arrays; without muscle outputs in ``d``
+    they are computed from the states (and ``model``) when first read."""
     return Result(
-        time=d["time"], q=d["q"], u=d["u"], tissue_torque=d["tissue_torque"],
-        activation=d["activation"], excitation=d["excitation"], force=d["force"],
-        fiber_length=d["fiber_length"], fiber_velocity=d["fiber_velocity"], path_length=d["path_length"],
-        desired_q=d.get("desired_q"), desired_u=d.get("desired_u"),
-        stats={k: d[k] for k in ("steps", "step_attempts", "rhs_evaluations")},
+        time=d["time"], q=d["q"], u=d["u"], activation=d["activation"], excitation=d["excitation"],
+        desired_q=d.get("desired_q"), desired_u=d.get("desired_u"), stats=dict(d["stats"]), model=model,
+        **{k: d.get(k) for k in Result._OUTPUTS},
     )

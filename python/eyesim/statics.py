@@ -45,5 +45,5 @@ def static_fixation(model: Model, horizontal_deg: float, vertical_deg: float, to
 
             warnings.warn(f"{model.coordinate_names[k]} = {math.degrees(q[k]):.1f} deg is beyond the model's range "
                           f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg", UserWarning, stacklevel=2)
-    d = _core.static_fixation(model._parameters, q)
+    d = _core.static_fixation(model._compiled, q)
     return Fixation(q=np.array(q), activation=d["activation"], force=d["force"], residual=d["residual"])

@@ -1,0 +1,72 @@
+// Forward dynamics of one eye recorded on an output grid: the one driver loop
+// (one failure policy, one stats record, dense output for the grid) over any
+// engine and any integrator. The entry point the Python layer and the CLI use.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "eyesim/control/controller.h"
+#include "eyesim/model/eye_model.h"
+
+namespace eyesim {
+
+struct SimulationOptions {
+    double duration = 1.0;      ///< s
+    double output_step = 1e-3;  ///< s; outputs at exact multiples, and at the end
+    double accuracy = 1e-6;     ///< integrator tolerance (relative = absolute, unit weights)
+    /// closed_form (the reduced equations) or simbody (the SimbodyEye in a
+    /// Simbody system); empty: simbody for Simbody's own integrators, else closed_form.
+    std::string engine;
+    /// rodas4 (default), dopri5: ours, on both engines; rk-merson, rk3,
+    /// rk-feldberg, cpodes: Simbody's, on the simbody engine.
+    std::string integrator = "rodas4";
+    SimTK::Vec3 initial_q{0.0};  ///< rad
+    SimTK::Vec3 initial_u{0.0};  ///< rad/s
+    /// Initial activations; NaN entries take the equilibrium a = clamp(u(0)).
+    std::array<double, kNumMuscles> initial_activation = {NAN, NAN, NAN, NAN, NAN, NAN};
+    /// Steps allowed before the run stops with a failure; 0: no limit.
+    long max_steps = 0;
+    /// Whether to compute the muscle outputs (force, fiber and path lengths,
+    /// tissue torque) of the recorded states, in one pass after the run.
+    bool outputs = true;
+    /// Polled between steps; returning true stops the run (failure "interrupted").
+    std::function<bool()> interrupted;
+};
+
+/// The engine the options resolve to (SimulationOptions::engine).
+std::string resolvedEngine(const SimulationOptions& o);
+
+/// Samples row-major: q[n * 3 + k], force[n * 6 + i]; all arrays are
+/// allocated once for the whole grid. The muscle outputs are empty unless
+/// SimulationOptions::outputs.
+struct SimulationResult {
+    std::vector<double> time;
+    std::vector<double> q, u, tissue_torque, desired_q, desired_u;
+    std::vector<double> activation, excitation, force, fiber_length, fiber_velocity, path_length;
+    long samples = 0;          ///< rows recorded (all of them unless the run failed)
+    bool has_desired = false;
+    std::string engine, integrator;
+    long steps = 0, rejected_steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0;
+    std::string failure;       ///< empty on success; otherwise why the run stopped early
+};
+
+/// The output times: 0, h, 2h, ... up to the duration, and the duration
+/// itself when h does not divide it.
+std::vector<double> outputTimes(double duration, double output_step);
+
+/// Throws std::invalid_argument for bad options.
+void validate(const SimulationOptions& o);
+
+/// Integrates; on a failure returns what was recorded so far with `failure`
+/// set. The controller is evaluated continuously.
+SimulationResult simulate(EyeModelPtr model, std::shared_ptr<const Controller> controller,
+                          const SimulationOptions& options);
+SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller> controller,
+                          const SimulationOptions& options);
+
+}  // namespace eyesim

@@ -1,0 +1,47 @@
+// The Simbody engine: the eye as a SimbodyEye under Ground in its own
+// MultibodySystem, so that the right-hand side comes from Simbody's multibody
+// mechanics applied to the kernel's forces (the embedding path, tested
+// against the closed form).
+#pragma once
+
+#include <Simbody.h>
+
+#include "eyesim/engines/engine.h"
+#include "eyesim/engines/simbody_eye.h"
+
+namespace eyesim {
+
+class SimbodyEngine : public EyeEngine {
+public:
+    SimbodyEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller);
+    int size() const override { return kStateSize; }
+    /// Through realize(Stage::Acceleration).
+    void derivatives(double t, const double* x, double* xdot) override;
+    /// The kernel's exact Jacobian (the same physics), or central differences
+    /// of derivatives() for a controller that reads the Simbody state.
+    void jacobian(double t, const double* x, double* dfdx, double* dfdt) override;
+    void initialState(double t0, const SimTK::Vec3& q0, const SimTK::Vec3& u0,
+                      const std::array<double, kNumMuscles>& activation, double* x) override;
+    void sample(double t, const double* x, EyeSample& out) override;
+    const char* name() const override { return "simbody"; }
+
+    // For Simbody's own integrators (integrators/simbody_integrator.h).
+    const SimTK::MultibodySystem& system() const { return system_; }
+    const SimbodyEye& eye() const { return eye_; }
+    SimTK::State& state() { return state_; }
+    /// x <-> a Simbody state of this system.
+    void toState(double t, const double* x, SimTK::State& s) const;
+    void fromState(const SimTK::State& s, double* x) const;
+    /// xdot of a state realized to Stage::Acceleration.
+    void derivativesOf(const SimTK::State& s, double* xdot) const;
+
+private:
+    SimTK::MultibodySystem system_;
+    SimTK::SimbodyMatterSubsystem matter_;
+    SimTK::GeneralForceSubsystem forces_;
+    SimbodyEye eye_;
+    SimTK::State state_;
+    EyeData data_;
+};
+
+}  // namespace eyesim

@@ -1,0 +1,87 @@
+// The eye as a component of a Simbody system: a globe on a three-angle
+// mobilizer, six muscles wrapping over spheres fixed in the globe, and the
+// orbital tissue. It can be added under any mobilized body (a head), at any
+// transform. The muscle and tissue forces come from the kernel
+// (physics/evaluate.h); Simbody does the multibody mechanics.
+#pragma once
+
+#include <memory>
+
+#include <Simbody.h>
+
+#include "eyesim/control/controller.h"
+#include "eyesim/model/eye_model.h"
+#include "eyesim/physics/evaluate.h"
+
+namespace eyesim {
+
+class SimbodyEye {
+public:
+    /// Adds the globe under `parent` with the eye (head) frame at X_parent_eye,
+    /// and one force element (muscles and tissue) to `forces`. Throws
+    /// std::invalid_argument for unusable parameters.
+    SimbodyEye(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
+               const SimTK::MobilizedBody& parent, const SimTK::Transform& X_parent_eye,
+               const Parameters& parameters);
+    SimbodyEye(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
+               const SimTK::MobilizedBody& parent, const SimTK::Transform& X_parent_eye, EyeModelPtr model);
+
+    int numMuscles() const { return kNumMuscles; }
+    int numCoordinates() const { return kNumCoordinates; }
+    const EyeModel& model() const;
+    const Parameters& parameters() const;
+    const MuscleCurves& curves(int muscle) const;
+    const SimTK::MobilizedBody& globe() const;
+
+    /// The controller that sets the excitations; without one, the excitations
+    /// stored in the state (setExcitations) are used.
+    void setController(std::shared_ptr<const Controller> controller);
+    std::shared_ptr<const Controller> controller() const;
+
+    // State access. Coordinates in rad, speeds in rad/s (u = qdot).
+    double coordinate(const SimTK::State& s, int k) const;
+    double speed(const SimTK::State& s, int k) const;
+    SimTK::Vec3 coordinates(const SimTK::State& s) const;
+    SimTK::Vec3 speeds(const SimTK::State& s) const;
+    void setCoordinates(SimTK::State& s, const SimTK::Vec3& q) const;
+    void setSpeeds(SimTK::State& s, const SimTK::Vec3& u) const;
+
+    double activation(const SimTK::State& s, int i) const;
+    void setActivation(SimTK::State& s, int i, double a) const;
+    /// Sets every activation to its equilibrium with the excitation the
+    /// controller (or the stored excitations) gives at this state, a = u: the
+    /// start that does not make an eye meant to hold still jerk.
+    void setActivationsToEquilibrium(SimTK::State& s) const;
+    /// Excitations used when no controller is attached.
+    void setExcitations(SimTK::State& s, const Excitations& e) const;
+    /// Index of the first of the six activations in the subsystem's z.
+    int firstActivationIndex() const;
+
+    // Kinematics: lengths and moment arms need Stage::Position, speeds Velocity.
+    double pathLength(const SimTK::State& s, int i) const;
+    double lengtheningSpeed(const SimTK::State& s, int i) const;
+    double momentArm(const SimTK::State& s, int i, int k) const;
+    bool isWrapping(const SimTK::State& s, int i) const;
+    PathGeometry path(const SimTK::State& s, int i) const;
+
+    // Dynamics (Stage::Dynamics): the kernel's evaluation at this state.
+    const EyeData& data(const SimTK::State& s) const;
+    double excitation(const SimTK::State& s, int i) const;  ///< after clamping to [0, 1]
+    double force(const SimTK::State& s, int i) const;       ///< tension, N
+    FiberState fiber(const SimTK::State& s, int i) const;
+    double tissueTorque(const SimTK::State& s, int k) const;  ///< N m (Stage::Velocity)
+
+    /// Generalized forces (N m) muscle i alone applies to the globe coordinates,
+    /// from the spatial forces the element applies (Stage::Dynamics).
+    SimTK::Vec3 muscleGeneralizedForce(const SimTK::State& s, int i) const;
+
+    struct Impl;
+
+private:
+    std::shared_ptr<Impl> impl_;
+};
+
+/// The name of SimbodyEye before eyesim 0.2.
+using EyePlant = SimbodyEye;
+
+}  // namespace eyesim

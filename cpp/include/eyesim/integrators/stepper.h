@@ -1,0 +1,66 @@
+// One stepping interface for every integrator: take one accepted step, and
+// interpolate the state anywhere inside it (dense output), so that output
+// grids cost no steps.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "eyesim/engines/engine.h"
+
+namespace eyesim {
+
+struct StepperStats {
+    long steps = 0;         ///< accepted steps
+    long rejected = 0;      ///< trial steps rejected (error, domain or kink)
+    long evaluations = 0;   ///< right-hand-side evaluations
+    long jacobians = 0;     ///< Jacobian evaluations
+};
+
+class Stepper {
+public:
+    virtual ~Stepper() = default;
+    virtual void initialize(double t0, const double* x0) = 0;
+    /// One accepted step that ends at or before t_stop. Throws
+    /// std::runtime_error if the step size underflows (the accuracy cannot be
+    /// met, or the solution left the model's domain).
+    virtual void step(double t_stop) = 0;
+    virtual double time() const = 0;
+    virtual const double* state() const = 0;
+    /// The state at t within the last accepted step.
+    virtual void interpolate(double t, double* x) const = 0;
+    virtual StepperStats stats() const = 0;
+    virtual const char* name() const = 0;
+};
+
+/// The error measure of all our integrators: the RMS over components of
+/// e_i / (tol (1 + max(|a_i|, |b_i|))), relative and absolute tolerance equal,
+/// unit weights (as Simbody's default). <= 1 accepts a step.
+double errorNorm(int n, const double* e, const double* a, const double* b, double tol);
+
+/// The smallest step allowed at time t before a stepper gives up.
+double minimumStep(double t);
+
+/// Where the steppers stop for kinks of f in time. A step of size h from
+/// (t, x) that contains a kink whose sharpness s would alone cost about
+/// s d^2 / 2 > tol of error (d: the part of the step after it) ends on it
+/// instead: sharpStop() gives that shorter step, or 0. A step that failed
+/// with a kink inside is retried to end on the first one: anyStop().
+class KinkPolicy {
+public:
+    double sharpStop(OdeSystem& f, double t, double h, const double* x, double tol);
+    double anyStop(OdeSystem& f, double t, double h, const double* x);
+
+private:
+    std::vector<OdeSystem::Breakpoint> scratch_;
+};
+
+/// rodas4 and dopri5 run on any engine; Simbody's rk-merson, rk3,
+/// rk-feldberg and cpodes only on the simbody engine.
+std::unique_ptr<Stepper> makeStepper(const std::string& integrator, EyeEngine& engine, double accuracy);
+
+/// Whether `integrator` is one of Simbody's own (which need the simbody engine).
+bool isSimbodyIntegrator(const std::string& integrator);
+
+}  // namespace eyesim

@@ -1,0 +1,187 @@
+// Plain parameter data of the eye plant, and the paper's model (upat()).
+//
+// Everything is SI: metres, kilograms, newtons, seconds, radians. Points are
+// expressed in the head frame of the eye (x anterior, y superior, z lateral for
+// the right eye, origin at the globe centre); insertions are given at the
+// primary position, where the globe frame coincides with the head frame.
+//
+// The default member values here are the only copy of the defaults: the
+// Python dataclasses and the JSON files take theirs from visitFields() below.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <SimTKcommon.h>
+
+namespace eyesim {
+
+constexpr int kNumMuscles = 6;
+constexpr int kNumCoordinates = 3;
+
+/// Muscle order used everywhere (arrays, results, bindings).
+enum Muscle : int { LR = 0, MR = 1, SR = 2, IR = 3, SO = 4, IO = 5 };
+/// Coordinate order of the globe mobilizer.
+enum Coordinate : int { AddAbd = 0, SupInf = 1, IncExc = 2 };
+
+const char* muscleName(int i);
+const char* coordinateName(int k);
+
+/// How the length of a wrapped arc is measured.
+enum class WrapArc {
+    Geodesic,       ///< exact great-circle arc (default)
+    OpenSimChords,  ///< OpenSim's WrapEllipsoid rule: N = floor(chord / 1 mm) equal chords
+};
+
+/// Active force-length curve parameters (OpenSim ActiveForceLengthCurve).
+struct ActiveForceLengthParameters {
+    double min_norm_active_fiber_length = 0.55;
+    double transition_norm_fiber_length = 0.7;
+    double max_norm_active_fiber_length = 1.8;
+    double shallow_ascending_slope = 2.4;
+    double minimum_value = 0.0;
+};
+
+/// Passive (fiber) force-length curve parameters (OpenSim FiberForceLengthCurve).
+/// A stiffness or curviness <= 0 means "OpenSim's default": stiffness at low
+/// force 0.2, stiffness at one norm force 2 / (e1 - e0), curviness 0.75.
+struct PassiveForceLengthParameters {
+    double strain_at_zero_force = -0.18;
+    double strain_at_one_norm_force = 0.4;
+    double stiffness_at_low_force = 0.0;
+    double stiffness_at_one_norm_force = 0.0;
+    double curviness = 0.0;
+};
+
+/// Force-velocity curve parameters (OpenSim ForceVelocityCurve defaults).
+struct ForceVelocityParameters {
+    double concentric_slope_at_vmax = 0.0;
+    double concentric_slope_near_vmax = 0.25;
+    double isometric_slope = 5.0;
+    double eccentric_slope_at_vmax = 0.0;
+    double eccentric_slope_near_vmax = 0.15;
+    double max_eccentric_velocity_force_multiplier = 1.4;
+    double concentric_curviness = 0.6;
+    double eccentric_curviness = 0.9;
+};
+
+struct MuscleParameters {
+    std::string name;
+    SimTK::Vec3 origin{0.0};     ///< m, fixed in the head
+    SimTK::Vec3 pulley{0.0};     ///< m, fixed in the head
+    SimTK::Vec3 insertion{0.0};  ///< m, fixed in the globe
+    int wrap_sphere = 0;         ///< index into Parameters::wrap_spheres
+    double max_isometric_force = 1.0;        ///< N
+    double optimal_fiber_length = 0.04;      ///< m
+    double tendon_slack_length = 0.005;      ///< m (rigid tendon)
+    double max_contraction_velocity = 4.0;   ///< optimal fiber lengths per second
+    double activation_time_constant = 0.005;    ///< s
+    double deactivation_time_constant = 0.005;  ///< s
+    ActiveForceLengthParameters active_force_length;
+    PassiveForceLengthParameters passive_force_length;
+    ForceVelocityParameters force_velocity;
+};
+
+/// A wrap sphere fixed in the globe and centred on it (as in the released
+/// model). A centred sphere is invariant under the globe's rotation, which is
+/// what makes the path depend on the insertion's position alone.
+struct WrapSphere {
+    std::string name;
+    double radius = 0.012;  ///< m
+};
+
+struct GlobeParameters {
+    double radius = 0.012;   ///< m
+    double mass = 0.0075;    ///< kg
+    /// Moment of inertia about any axis through the centre, kg m^2; 0 means a
+    /// solid sphere, 2/5 m r^2. An imported model whose other eye is slaved to
+    /// this one carries the sum of both globes' inertias here.
+    double inertia = 0.0;
+    double momentOfInertia() const { return inertia > 0 ? inertia : 0.4 * mass * radius * radius; }
+};
+
+/// Passive orbital tissue torque on each coordinate: -kp q - kc q^3 - kd qdot.
+struct TissueParameters {
+    double linear_stiffness = 2.225e-3;  ///< N m / rad
+    double cubic_stiffness = 34.53e-3;   ///< N m / rad^3 (paper; the released model uses 34.5297e-4)
+    double damping = 2e-3;               ///< N m s / rad
+};
+
+struct Parameters {
+    GlobeParameters globe;
+    std::array<MuscleParameters, kNumMuscles> muscles;
+    std::array<WrapSphere, 2> wrap_spheres;  ///< recti, obliques
+    TissueParameters tissue;
+    WrapArc wrap_arc = WrapArc::Geodesic;
+};
+
+/// The model of Filip, Stanev & Moustakas (2018), with the SO path as in the
+/// released OpenSim model (the paper's table swaps its origin and pulley).
+Parameters upat();
+
+/// Throws std::invalid_argument naming the offending field if p is unusable.
+/// Cheap: it checks the values (curve parameters included) without building
+/// anything; EyeModel builds the curves once.
+void validate(const Parameters& p);
+
+// -- the schema: every scalar field, its name and its unit, in one list ---------
+// v(name, field, unit) is called for each field; the bindings and the JSON
+// reader/writer walk these lists, so a field added here appears everywhere.
+
+template <class S, class V>
+void visitFields(S& p, V&& v, ActiveForceLengthParameters*) {
+    v("min_norm_active_fiber_length", p.min_norm_active_fiber_length, "optimal fiber lengths");
+    v("transition_norm_fiber_length", p.transition_norm_fiber_length, "optimal fiber lengths");
+    v("max_norm_active_fiber_length", p.max_norm_active_fiber_length, "optimal fiber lengths");
+    v("shallow_ascending_slope", p.shallow_ascending_slope, "1 / optimal fiber length");
+    v("minimum_value", p.minimum_value, "max isometric force");
+}
+template <class S, class V>
+void visitFields(S& p, V&& v, PassiveForceLengthParameters*) {
+    v("strain_at_zero_force", p.strain_at_zero_force, "strain");
+    v("strain_at_one_norm_force", p.strain_at_one_norm_force, "strain");
+    v("stiffness_at_low_force", p.stiffness_at_low_force, "max isometric force / optimal fiber length (0: default)");
+    v("stiffness_at_one_norm_force", p.stiffness_at_one_norm_force, "max isometric force / optimal fiber length (0: default)");
+    v("curviness", p.curviness, "0..1 (0: default)");
+}
+template <class S, class V>
+void visitFields(S& p, V&& v, ForceVelocityParameters*) {
+    v("concentric_slope_at_vmax", p.concentric_slope_at_vmax, "max isometric force / vmax");
+    v("concentric_slope_near_vmax", p.concentric_slope_near_vmax, "max isometric force / vmax");
+    v("isometric_slope", p.isometric_slope, "max isometric force / vmax");
+    v("eccentric_slope_at_vmax", p.eccentric_slope_at_vmax, "max isometric force / vmax");
+    v("eccentric_slope_near_vmax", p.eccentric_slope_near_vmax, "max isometric force / vmax");
+    v("max_eccentric_velocity_force_multiplier", p.max_eccentric_velocity_force_multiplier, "max isometric force");
+    v("concentric_curviness", p.concentric_curviness, "0..1");
+    v("eccentric_curviness", p.eccentric_curviness, "0..1");
+}
+template <class S, class V>
+void visitFields(S& p, V&& v, MuscleParameters*) {
+    v("max_isometric_force", p.max_isometric_force, "N");
+    v("optimal_fiber_length", p.optimal_fiber_length, "m");
+    v("tendon_slack_length", p.tendon_slack_length, "m");
+    v("max_contraction_velocity", p.max_contraction_velocity, "optimal fiber lengths / s");
+    v("activation_time_constant", p.activation_time_constant, "s");
+    v("deactivation_time_constant", p.deactivation_time_constant, "s");
+}
+template <class S, class V>
+void visitFields(S& p, V&& v, GlobeParameters*) {
+    v("radius", p.radius, "m");
+    v("mass", p.mass, "kg");
+    v("inertia", p.inertia, "kg m^2 (0: solid sphere)");
+}
+template <class S, class V>
+void visitFields(S& p, V&& v, TissueParameters*) {
+    v("linear_stiffness", p.linear_stiffness, "N m / rad");
+    v("cubic_stiffness", p.cubic_stiffness, "N m / rad^3");
+    v("damping", p.damping, "N m s / rad");
+}
+
+/// visitFields(p, v) for any of the parameter structs above (const or not).
+template <class S, class V>
+void visitFields(S& p, V&& v) {
+    using Plain = std::remove_const_t<S>;
+    visitFields(p, std::forward<V>(v), static_cast<Plain*>(nullptr));
+}
+
+}  // namespace eyesim

@@ -1,0 +1,88 @@
+// The one evaluation of the eye's physics: for a state (q, u, activations)
+// and the excitations, the six paths, fiber states and tensions, the muscle
+// and tissue generalized forces, the globe's accelerations and the activation
+// rates; and, on request, the exact Jacobian of all of it. Kinematics, moment
+// arms, statics, result outputs, the closed-form engine and the Simbody force
+// element all call these functions (free functions over model + data, as
+// Pinocchio's algorithms).
+//
+// The mechanics: the globe is an isotropic sphere, so with w = J(q) u its
+// equations of motion are I J^T (J udot + Jdot u) = G(q, u, a) + Q(q, u),
+// where G = -sum_i T_i dL_i/dq are the muscles' generalized forces and Q the
+// tissue's: udot = (J^T J)^-1 (G + Q) / I - J^-1 Jdot u.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <SimTKcommon.h>
+
+#include "eyesim/model/eye_model.h"
+#include "eyesim/physics/globe.h"
+#include "eyesim/physics/muscle.h"
+#include "eyesim/physics/path.h"
+
+namespace eyesim {
+
+using Excitations = std::array<double, kNumMuscles>;
+
+struct MuscleData {
+    SimTK::Vec3 insertion{0.0};   ///< m, head frame
+    PathState path;
+    SimTK::Vec3 moment_arm{0.0};  ///< m, -dL/dq of the geodesic length (OpenSim's sign)
+    double speed = 0;             ///< m/s, dL/dt
+    FiberState fiber;
+    double excitation = 0;        ///< as the muscle sees it, clamped to [0, 1]
+    double activation_rate = 0;   ///< 1/s
+    // for the Jacobian
+    SimTK::Mat33 dr_dq = zero33();      ///< columns: d(insertion)/dq_k = J_k x insertion
+    SimTK::Vec3 dlength_dq{0.0};  ///< gradient of the rule length (fiber length)
+    SimTK::Mat33 hessian = zero33();    ///< d2L/dq2 of the geodesic length
+};
+
+/// Everything one evaluation computes (reused between calls, no allocation).
+struct EyeData {
+    GlobeKinematics globe;
+    std::array<MuscleData, kNumMuscles> muscle;
+    SimTK::Vec3 muscle_force{0.0};  ///< N m, generalized forces of all six muscles
+    SimTK::Vec3 tissue_force{0.0};  ///< N m
+    SimTK::Vec3 udot{0.0};          ///< rad/s^2
+};
+
+/// Paths and moment arms at gaze q (the speeds too, from u). order 2 adds
+/// what the Jacobian needs (path Hessians).
+void evaluateKinematics(const EyeModel& m, const SimTK::Vec3& q, const SimTK::Vec3& u, int order, EyeData& d);
+
+/// The state derivative xdot (kStateSize) at x with raw excitations e (clamped
+/// here; std::runtime_error if one is not finite). Fills d.
+void evaluateDynamics(const EyeModel& m, const double* x, const Excitations& e, EyeData& d, double* xdot);
+
+/// How the excitations depend on time and state (the controller's part of
+/// the Jacobian): rows are muscles.
+struct ExcitationPartials {
+    SimTK::Mat<kNumMuscles, 3> dq{0.0}, du{0.0};
+    SimTK::Vec<kNumMuscles> dt{0.0};
+};
+
+/// xdot and its exact Jacobian dxdot/dx (row-major kStateSize x kStateSize)
+/// and dxdot/dt at x with excitations e, whose partials are `de`. Fills d as
+/// evaluateDynamics does.
+void evaluateJacobian(const EyeModel& m, const double* x, const Excitations& e, const ExcitationPartials& de,
+                      EyeData& d, double* xdot, double* dfdx, double* dfdt);
+
+/// The muscle and tissue outputs at n states (q, u: n x 3; activations: n x 6,
+/// row-major), each array row-major: what a result reports besides the states.
+struct StateOutputs {
+    std::vector<double> force, fiber_length, fiber_velocity, path_length;  ///< n x 6: N, m, m/s, m
+    std::vector<double> moment_arm;                                        ///< n x 6 x 3, m
+    std::vector<double> tissue_torque;                                     ///< n x 3, N m
+};
+StateOutputs evaluateOutputs(const EyeModel& m, std::size_t n, const double* q, const double* u, const double* a);
+
+/// Geometry of muscle i's path after an evaluation (contact points, directions).
+PathGeometry muscleGeometry(const EyeModel& m, const EyeData& d, int i);
+
+/// Tissue generalized forces at (q, u).
+SimTK::Vec3 tissueForces(const TissueParameters& t, const SimTK::Vec3& q, const SimTK::Vec3& u);
+
+}  // namespace eyesim

@@ -1,0 +1,113 @@
+#include "eyesim/model/parameters.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "eyesim/model/curves.h"
+
+namespace eyesim {
+
+const char* muscleName(int i) {
+    static const char* names[kNumMuscles] = {"LR", "MR", "SR", "IR", "SO", "IO"};
+    if (i < 0 || i >= kNumMuscles) throw std::out_of_range("muscle index must be in [0, 6)");
+    return names[i];
+}
+
+const char* coordinateName(int k) {
+    static const char* names[kNumCoordinates] = {"add_abd", "sup_inf", "inc_exc"};
+    if (k < 0 || k >= kNumCoordinates) throw std::out_of_range("coordinate index must be in [0, 3)");
+    return names[k];
+}
+
+Parameters upat() {
+    Parameters p;
+    p.wrap_spheres[0] = {"recti", 0.012};
+    p.wrap_spheres[1] = {"obliques", 0.012};
+    using SimTK::Vec3;
+    struct Row {
+        const char* name;
+        Vec3 origin, pulley, insertion;
+        int sphere;
+        double fmax, lopt, lts, vmax;
+    };
+    // Paper, Tables 1 and 2, with the released model's SO path (origin near the
+    // rectus origins, pulley = trochlea, insertion x = -0.0044) and its vmax.
+    const Row rows[kNumMuscles] = {
+        {"LR", {-0.034, 0.0006, -0.013}, {-0.0102, 0.0003, 0.012}, {0.0065, 0, 0.0101}, 0,
+         1.4710, 0.04898, 0.0084, 3.8484},
+        {"MR", {-0.030, 0.0006, -0.017}, {-0.0053, 0.00014, -0.0146}, {0.0088, 0, -0.0096}, 0,
+         1.5740, 0.04084, 0.0038, 4.6155},
+        {"SR", {-0.0317, 0.0036, -0.016}, {-0.0092, 0.012, -0.002}, {0.0076, 0.0104, 0}, 0,
+         1.1768, 0.04487, 0.0054, 4.2009},
+        {"IR", {-0.0317, -0.0024, -0.016}, {-0.0042, -0.0128, -0.0042}, {0.00805, -0.0102, 0}, 0,
+         1.4269, 0.04549, 0.0048, 4.1437},
+        {"SO", {-0.0308342, 0.00114521, -0.0164402}, {0.0082, 0.0122, -0.0152},
+         {-0.0044, 0.011, 0.0029}, 1, 0.6031, 0.03956, 0.0265, 4.7648},
+        {"IO", {0.0113, -0.0154, -0.0111}, {-0.00718, -0.0135, 0}, {-0.008, 0, 0.009}, 1,
+         0.5590, 0.04110, 0.0015, 4.5863},
+    };
+    for (int i = 0; i < kNumMuscles; ++i) {
+        MuscleParameters& m = p.muscles[i];
+        m.name = rows[i].name;
+        m.origin = rows[i].origin;
+        m.pulley = rows[i].pulley;
+        m.insertion = rows[i].insertion;
+        m.wrap_sphere = rows[i].sphere;
+        m.max_isometric_force = rows[i].fmax;
+        m.optimal_fiber_length = rows[i].lopt;
+        m.tendon_slack_length = rows[i].lts;
+        m.max_contraction_velocity = rows[i].vmax;
+    }
+    return p;
+}
+
+namespace {
+void check(bool ok, const std::string& field, double value, const char* allowed) {
+    if (ok) return;
+    std::ostringstream os;
+    if (std::isfinite(value)) os << field << " = " << value << " is invalid: must be " << allowed;
+    else os << field << " must be finite, got " << value;
+    throw std::invalid_argument(os.str());
+}
+bool finite3(const SimTK::Vec3& v) {
+    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+}  // namespace
+
+void validate(const Parameters& p) {
+    check(std::isfinite(p.globe.radius) && p.globe.radius > 0, "globe.radius", p.globe.radius, "> 0");
+    check(std::isfinite(p.globe.mass) && p.globe.mass > 0, "globe.mass", p.globe.mass, "> 0");
+    check(std::isfinite(p.globe.inertia) && p.globe.inertia >= 0, "globe.inertia", p.globe.inertia, ">= 0 (0: solid sphere)");
+    for (const WrapSphere& s : p.wrap_spheres)
+        check(std::isfinite(s.radius) && s.radius > 0, "wrap sphere " + s.name + " radius", s.radius, "> 0");
+    const TissueParameters& t = p.tissue;
+    check(std::isfinite(t.linear_stiffness) && t.linear_stiffness >= 0, "tissue.linear_stiffness", t.linear_stiffness, ">= 0");
+    check(std::isfinite(t.cubic_stiffness) && t.cubic_stiffness >= 0, "tissue.cubic_stiffness", t.cubic_stiffness, ">= 0");
+    check(std::isfinite(t.damping) && t.damping >= 0, "tissue.damping", t.damping, ">= 0");
+    for (int i = 0; i < kNumMuscles; ++i) {
+        const MuscleParameters& m = p.muscles[i];
+        const std::string n = std::string(muscleName(i)) + ".";
+        if (!(finite3(m.origin) && finite3(m.pulley) && finite3(m.insertion)))
+            throw std::invalid_argument(n + "path points must be finite");
+        check(m.wrap_sphere == 0 || m.wrap_sphere == 1, n + "wrap_sphere", m.wrap_sphere, "0 (recti) or 1 (obliques)");
+        const double r = p.wrap_spheres[m.wrap_sphere].radius;
+        check(m.pulley.norm() > r, n + "pulley distance from the globe centre", m.pulley.norm(), "greater than the wrap sphere radius");
+        check(m.insertion.norm() > r, n + "insertion distance from the globe centre", m.insertion.norm(), "greater than the wrap sphere radius");
+        check(std::isfinite(m.max_isometric_force) && m.max_isometric_force >= 0, n + "max_isometric_force", m.max_isometric_force, ">= 0 N");
+        check(std::isfinite(m.optimal_fiber_length) && m.optimal_fiber_length > 0, n + "optimal_fiber_length", m.optimal_fiber_length, "> 0 m");
+        check(std::isfinite(m.tendon_slack_length) && m.tendon_slack_length >= 0, n + "tendon_slack_length", m.tendon_slack_length, ">= 0 m");
+        check(std::isfinite(m.max_contraction_velocity) && m.max_contraction_velocity > 0, n + "max_contraction_velocity", m.max_contraction_velocity, "> 0 optimal lengths/s");
+        check(std::isfinite(m.activation_time_constant) && m.activation_time_constant > 0, n + "activation_time_constant", m.activation_time_constant, "> 0 s");
+        check(std::isfinite(m.deactivation_time_constant) && m.deactivation_time_constant > 0, n + "deactivation_time_constant", m.deactivation_time_constant, "> 0 s");
+        try {
+            checkCurveParameters(m.active_force_length);
+            checkCurveParameters(m.passive_force_length);
+            checkCurveParameters(m.force_velocity);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(n + e.what());
+        }
+    }
+}
+
+}  // namespace eyesim
