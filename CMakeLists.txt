@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.18)
-project(eyesim VERSION 0.1.0 LANGUAGES CXX)
+# The one version number is pyproject.toml's (the Python package's metadata).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml" _eyesim_version REGEX "^version = \"[0-9.]+\"")
+string(REGEX MATCH "[0-9.]+" _eyesim_version "${_eyesim_version}")
+project(eyesim VERSION ${_eyesim_version} LANGUAGES CXX)
 
 # Simbody 3.7's headers do not compile as C++20 with GCC 12.
 set(CMAKE_CXX_STANDARD 17)
@@ -65,6 +68,7 @@ target_include_directories(eyesim PUBLIC
   $<INSTALL_INTERFACE:${EYESIM_INSTALL_INCLUDEDIR}>)
 target_link_libraries(eyesim PUBLIC SimTKsimbody SimTKmath SimTKcommon)
 target_compile_options(eyesim PRIVATE -Wall -Wextra)
+target_compile_definitions(eyesim PUBLIC EYESIM_VERSION="${PROJECT_VERSION}")
 # Consumers too must not define NDEBUG against Debian's Simbody (see above).
 target_compile_options(eyesim PUBLIC -UNDEBUG)
 set_target_properties(eyesim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME eyesim)

@@ -1,49 +1,58 @@
-"""Throughput of simulate_many: 1 and 2 worker threads, and a Dask LocalCluster.
+"""Throughput of simulate_many: 1 and 2 worker threads on both engines
+(median of interleaved repeats), and a Dask LocalCluster.
 
-    python bench/batch.py [--runs 24]
+    python bench/batch.py [--runs 48] [--repeats 3]
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 
 import eyesim
 from _report import machine, table, update_readme
 
+CONFIGS = (("closed_form", "rodas4"), ("simbody", "rodas4"), ("closed_form", "dopri5"))
+
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--runs", type=int, default=24)
+    ap.add_argument("--runs", type=int, default=48)
+    ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
     model = eyesim.Model.upat()
     ctrls = [eyesim.FixationController(-20 + 40 * k / max(1, args.runs - 1), 5) for k in range(args.runs)]
+    rates: dict[tuple[str, str, int], list[float]] = {}
+    for _ in range(args.repeats):  # interleaved: every configuration once per round
+        for engine, integ in CONFIGS:
+            for workers in (1, 2):
+                t = time.perf_counter()
+                eyesim.simulate_many(model, ctrls, workers=workers, engine=engine, integrator=integ)
+                rates.setdefault((engine, integ, workers), []).append(args.runs / (time.perf_counter() - t))
     rows = []
-    base = None
-    for integ in ("dopri5", "rk-merson"):
+    for engine, integ in CONFIGS:
+        one = statistics.median(rates[(engine, integ, 1)])
         for workers in (1, 2):
-            t = time.perf_counter()
-            eyesim.simulate_many(model, ctrls, workers=workers, integrator=integ)
-            rate = args.runs / (time.perf_counter() - t)
-            if workers == 1:
-                base = rate
-            rows.append((f"{integ}, {workers} thread(s)", rate, rate / base))
+            r = statistics.median(rates[(engine, integ, workers)])
+            rows.append((f"{engine} + {integ}, {workers} thread(s)", r, r / one))
     try:
         import distributed
 
         with distributed.LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, \
                 distributed.Client(cluster) as client:
             ex = client.get_executor()
-            eyesim.simulate_many(model, ctrls[:2], executor=ex, integrator="dopri5")  # warm the workers
+            eyesim.simulate_many(model, ctrls[:2], executor=ex)  # warm the workers
             t = time.perf_counter()
-            eyesim.simulate_many(model, ctrls, executor=ex, integrator="dopri5")
+            eyesim.simulate_many(model, ctrls, executor=ex)
             rate = args.runs / (time.perf_counter() - t)
-            rows.append(("dopri5, Dask LocalCluster (2 worker processes)", rate, "-"))
+            rows.append(("closed_form + rodas4, Dask LocalCluster (2 worker processes)", rate, "-"))
     except ImportError:
         rows.append(("Dask LocalCluster", "not installed", ""))
-    text = table(("simulate_many, 1-s saccades", "runs per second", "vs 1 thread"), rows)
+    text = table((f"simulate_many, {args.runs} 1-s saccades", "runs per second", "vs 1 thread"), rows)
     print(text)
-    update_readme("batch", f"## Batches (`bench/batch.py`)\n\nMachine: {machine()}.\n\n{text}")
+    update_readme("batch", f"## Batches (`bench/batch.py`)\n\nMachine: {machine()}.\nMedian of {args.repeats} "
+                  f"interleaved rounds.\n\n{text}")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,10 @@
-"""Cost of the pieces: one right-hand-side evaluation, kinematics throughput,
-integrator steps per simulated second.
+"""Cost of the pieces: one right-hand side and one Jacobian of the kernel,
+kinematics throughput, steps per simulated second.
 
     python bench/kernels.py
 """
 
 from __future__ import annotations
-
 
 import numpy as np
 
@@ -16,23 +15,32 @@ from _report import machine, median_time, table, update_readme
 def main() -> None:
     model = eyesim.Model.upat()
     ctrl = eyesim.FixationController(-15, 0)
-    per_eval = eyesim._core.time_derivatives(model._parameters, ctrl._core_controller, 200000)
-    rows = [("one right-hand side, closed-form plant (C++ timing)", f"{per_eval * 1e9:.0f} ns")]
-
-    r = eyesim.simulate(model, ctrl, integrator="rk-merson")
-    w = median_time(lambda: eyesim.simulate(model, ctrl, integrator="rk-merson"), 3)
-    rows.append(("one right-hand side, EyePlant through Simbody (wall / realizations)",
+    core = eyesim._core
+    rows = []
+    for what, label in (("rhs", "one right-hand side, closed form (C++ timing)"),
+                        ("jacobian", "one exact Jacobian with the right-hand side (C++ timing)")):
+        per = core.time_kernel(model._compiled, ctrl._core_controller, what, 200000)
+        rows.append((label, f"{per * 1e9:.0f} ns"))
+    r = eyesim.simulate(model, ctrl, engine="simbody", integrator="dopri5")
+    w = median_time(lambda: eyesim.simulate(model, ctrl, engine="simbody", integrator="dopri5"), 3)
+    rows.append(("one right-hand side, SimbodyEye through Simbody (wall / evaluations)",
                  f"{w / r.stats['rhs_evaluations'] * 1e9:.0f} ns"))
 
     q = np.random.default_rng(0).uniform(-0.6, 0.6, (500000, 3))
     model.kinematics(q[:10])
     w = median_time(lambda: model.kinematics(q), 3)
     rows.append(("kinematics: muscle-poses (length + 3 moment arms) per second", f"{6 * len(q) / w:.3g}"))
+    one = np.array([0.1, -0.05, 0.02])
+    w = median_time(lambda: [model.path_lengths(one) for _ in range(10000)], 3) / 10000
+    rows.append(("model.path_lengths(q), one gaze, from Python", f"{w * 1e6:.2f} us"))
 
-    for integ, acc in (("dopri5", 1e-6), ("dopri5", 1e-3), ("rk-merson", 1e-6)):
-        r = eyesim.simulate(model, ctrl, integrator=integ, accuracy=acc)
-        rows.append((f"steps per simulated second, Fig. 3a saccade, {integ} at {acc:g}",
-                     f"{r.stats['steps']} ({r.stats['rhs_evaluations']} evaluations)"))
+    for engine, integ, acc in (("closed_form", "rodas4", 1e-6), ("closed_form", "rodas4", 1e-3),
+                               ("closed_form", "dopri5", 1e-6), ("simbody", "rk-merson", 1e-6)):
+        r = eyesim.simulate(model, ctrl, engine=engine, integrator=integ, accuracy=acc)
+        s = r.stats
+        rows.append((f"steps per simulated second, Fig. 3a saccade, {engine} + {integ} at {acc:g}",
+                     f"{s['steps']} (+{s['rejected_steps']} rejected; {s['rhs_evaluations']} evaluations, "
+                     f"{s['jacobian_evaluations']} Jacobians)"))
     text = table(("kernel", "measured"), rows)
     print(text)
     update_readme("kernels", f"## Kernels (`bench/kernels.py`)\n\nMachine: {machine()}.\n\n{text}")

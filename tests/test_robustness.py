@@ -79,12 +79,29 @@ def test_bad_input(what, call, exc, match):
         call()
 
 
-def test_readme_lists_every_bad_input():
+def bad_input_table() -> str:
+    """The README's "Bad input" table, from running every row of BAD_INPUTS
+    (`python tests/test_robustness.py` prints it)."""
+    lines = ["| bad input | what it gets |", "|---|---|"]
+    for what, call, exc, _ in BAD_INPUTS:
+        try:
+            call()
+        except exc as e:
+            msg = str(e).splitlines()[0]
+            msg = msg if len(msg) <= 107 else msg[:107] + "..."
+            lines.append(f"| {what} | `{type(e).__name__}`: {msg} |")
+    return "\n".join(lines)
+
+
+def test_readme_bad_input_table_is_current():
     from pathlib import Path
 
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    missing = [w for w, *_ in BAD_INPUTS if w not in readme]
-    assert not missing, f"README's bad-input table lacks: {missing}"
+    assert bad_input_table() in readme, "regenerate the README's table: python tests/test_robustness.py"
+
+
+if __name__ == "__main__":
+    print(bad_input_table())
 
 
 # -- failures ---------------------------------------------------------------------------

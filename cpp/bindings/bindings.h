@@ -40,9 +40,10 @@ py::array_t<T> adopt(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
     return py::array_t<T>(shape, heap->data(), owner);
 }
 
-/// q as (N, 3) rows (the Python layer checked dtype and finiteness; the shape
-/// is checked again here).
+/// q of shape (..., 3) as N rows of 3 (the Python layer checked dtype and
+/// finiteness; the shape is checked again here); `lead` gets the leading shape.
 const double* gazeRows(const DoubleArray& q, py::ssize_t& n, const char* name = "q");
+const double* gazeRows(const DoubleArray& q, py::ssize_t& n, std::vector<py::ssize_t>& lead, const char* name = "q");
 
 /// Parameters from / to their plain-data form (dicts and lists, the JSON
 /// layout; see parameters.cpp).

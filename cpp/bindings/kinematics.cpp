@@ -38,42 +38,52 @@ void run(const EyeModel& m, const double* q, const double* u, py::ssize_t n, con
     }
 }
 
+// The leading shape of the gazes with trailing dimensions appended.
+std::vector<py::ssize_t> shapeOf(std::vector<py::ssize_t> lead, std::initializer_list<py::ssize_t> tail) {
+    lead.insert(lead.end(), tail);
+    return lead;
+}
+
 }  // namespace
 
 void bindKinematics(py::module_& m) {
     m.def("kinematics", [](const EyeModel& model, const DoubleArray& q) {
         py::ssize_t n;
-        const double* d = gazeRows(q, n);
-        py::array_t<double> length({n, py::ssize_t(kNumMuscles)});
-        py::array_t<double> arms({n, py::ssize_t(kNumMuscles), py::ssize_t(3)});
-        py::array_t<bool> wrap({n, py::ssize_t(kNumMuscles)});
+        std::vector<py::ssize_t> lead;
+        const double* d = gazeRows(q, n, lead);
+        py::array_t<double> length(shapeOf(lead, {kNumMuscles}));
+        py::array_t<double> arms(shapeOf(lead, {kNumMuscles, 3}));
+        py::array_t<bool> wrap(shapeOf(lead, {kNumMuscles}));
         run(model, d, nullptr, n, {length.mutable_data(), arms.mutable_data(), wrap.mutable_data(), nullptr});
         py::dict out;
         out["path_length"] = length;
         out["moment_arm"] = arms;
         out["wrapping"] = wrap;
         return out;
-    }, py::arg("model"), py::arg("q"), "Path lengths (N, 6), moment arms (N, 6, 3), wrap flags (N, 6) at gazes (N, 3).");
+    }, py::arg("model"), py::arg("q"), "Path lengths (..., 6), moment arms (..., 6, 3), wrap flags (..., 6) at gazes (..., 3).");
     m.def("path_lengths", [](const EyeModel& model, const DoubleArray& q) {
         py::ssize_t n;
-        const double* d = gazeRows(q, n);
-        py::array_t<double> length({n, py::ssize_t(kNumMuscles)});
+        std::vector<py::ssize_t> lead;
+        const double* d = gazeRows(q, n, lead);
+        py::array_t<double> length(shapeOf(lead, {kNumMuscles}));
         run(model, d, nullptr, n, {length.mutable_data(), nullptr, nullptr, nullptr});
         return length;
     }, py::arg("model"), py::arg("q"));
     m.def("moment_arms", [](const EyeModel& model, const DoubleArray& q) {
         py::ssize_t n;
-        const double* d = gazeRows(q, n);
-        py::array_t<double> arms({n, py::ssize_t(kNumMuscles), py::ssize_t(3)});
+        std::vector<py::ssize_t> lead;
+        const double* d = gazeRows(q, n, lead);
+        py::array_t<double> arms(shapeOf(lead, {kNumMuscles, 3}));
         run(model, d, nullptr, n, {nullptr, arms.mutable_data(), nullptr, nullptr});
         return arms;
     }, py::arg("model"), py::arg("q"));
     m.def("lengthening_speeds", [](const EyeModel& model, const DoubleArray& q, const DoubleArray& u) {
         py::ssize_t n, nu;
-        const double* dq = gazeRows(q, n);
-        const double* du = gazeRows(u, nu, "u");
-        if (nu != n) throw py::value_error("q and u must have the same shape");
-        py::array_t<double> v({n, py::ssize_t(kNumMuscles)});
+        std::vector<py::ssize_t> lead, leadu;
+        const double* dq = gazeRows(q, n, lead);
+        const double* du = gazeRows(u, nu, leadu, "u");
+        if (leadu != lead) throw py::value_error("q and u must have the same shape");
+        py::array_t<double> v(shapeOf(lead, {kNumMuscles}));
         run(model, dq, du, n, {nullptr, nullptr, nullptr, v.mutable_data()});
         return v;
     }, py::arg("model"), py::arg("q"), py::arg("u"));

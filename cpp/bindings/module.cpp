@@ -2,6 +2,7 @@
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "eyesim C++ core (Simbody). Use the eyesim package, not this module.";
+    m.attr("__version__") = EYESIM_VERSION;
     eyesim_py::bindParameters(m);
     eyesim_py::bindModel(m);
     eyesim_py::bindKinematics(m);

@@ -6,6 +6,9 @@ Coordinates: add_abd (+ adduction), sup_inf (+ elevation), inc_exc
 (+ excyclotorsion for this right eye). Muscles: LR, MR, SR, IR, SO, IO.
 """
 
+from importlib import metadata as _metadata
+
+from . import _core
 from .batch import simulate_many
 from .controllers import (
     CallbackController,
@@ -34,7 +37,9 @@ from .results import Result
 from .simulation import ENGINES, INTEGRATORS, simulate
 from .statics import Fixation, static_fixation
 
-__version__ = "0.1.0"
+# one source: CMakeLists.txt's project() version, which the package metadata
+# and the compiled core both take (a test holds them equal)
+__version__: str = _metadata.version("upat-eyesim")
 
 
 def get_cmake_dir() -> str:

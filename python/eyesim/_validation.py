@@ -2,28 +2,42 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 
-def as_gazes(q: Any, name: str) -> tuple[np.ndarray, tuple[int, ...]]:
-    """``q`` as a C-contiguous float64 (N, 3) array and its leading shape."""
-    try:
-        arr = np.asarray(q)
-    except Exception as exc:  # ragged lists and the like
-        raise TypeError(f"{name} must be an array of angles in rad, last axis 3") from exc
-    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.number) or arr.dtype == bool):
-        raise TypeError(f"{name} must be numeric (rad), got dtype {arr.dtype}")
-    if np.iscomplexobj(arr):
-        raise TypeError(f"{name} must be real (rad), got complex values")
+def as_gaze_array(q: Any, name: str) -> np.ndarray:
+    """``q`` as a C-contiguous float64 array of shape (..., 3) (rad)."""
+    if type(q) is np.ndarray:
+        arr = q
+    else:
+        try:
+            arr = np.asarray(q)
+        except Exception as exc:  # ragged lists and the like
+            raise TypeError(f"{name} must be an array of angles in rad, last axis 3") from exc
+    kind = arr.dtype.kind
+    if kind != "f" or arr.dtype.itemsize != 8:
+        if kind == "c":
+            raise TypeError(f"{name} must be real (rad), got complex values")
+        if kind not in "biuf":
+            raise TypeError(f"{name} must be numeric (rad), got dtype {arr.dtype}")
+        arr = arr.astype(np.float64)
     if arr.ndim == 0 or arr.shape[-1] != 3:
         raise ValueError(f"{name} must have shape (..., 3) (add_abd, sup_inf, inc_exc), got {arr.shape}")
-    arr = np.ascontiguousarray(arr, dtype=np.float64)
-    if not np.all(np.isfinite(arr)):
+    # (a Python loop is faster than numpy's reduction for a few gazes)
+    if not (all(map(math.isfinite, arr.ravel().tolist())) if arr.size <= 48 else np.isfinite(arr).all()):
         raise ValueError(f"{name} must be finite (rad)")
-    lead = arr.shape[:-1]
-    return arr.reshape(-1, 3), lead
+    if not arr.flags.c_contiguous:
+        arr = np.ascontiguousarray(arr)
+    return arr
+
+
+def as_gazes(q: Any, name: str) -> tuple[np.ndarray, tuple[int, ...]]:
+    """``q`` as a C-contiguous float64 (N, 3) array and its leading shape."""
+    arr = as_gaze_array(q, name)
+    return arr.reshape(-1, 3), arr.shape[:-1]
 
 
 def finite_number(v: Any, name: str, *, low: float | None = None, high: float | None = None,

@@ -13,7 +13,7 @@ from typing import Any, Literal
 import numpy as np
 
 from . import _core
-from ._validation import as_gazes
+from ._validation import as_gaze_array, as_gazes
 
 MUSCLE_NAMES: tuple[str, ...] = ("LR", "MR", "SR", "IR", "SO", "IO")
 COORDINATE_NAMES: tuple[str, ...] = ("add_abd", "sup_inf", "inc_exc")
@@ -232,23 +232,15 @@ class Model:
     def kinematics(self, q: Any) -> dict[str, np.ndarray]:
         """``path_length`` (..., 6) m, ``moment_arm`` (..., 6, 3) m and
         ``wrapping`` (..., 6) bool at gazes ``q`` (..., 3) rad."""
-        flat, lead = as_gazes(q, "q")
-        out = _core.kinematics(self._compiled, flat)
-        return {
-            "path_length": out["path_length"].reshape(lead + (6,)),
-            "moment_arm": out["moment_arm"].reshape(lead + (6, 3)),
-            "wrapping": out["wrapping"].reshape(lead + (6,)),
-        }
+        return _core.kinematics(self._compiled, as_gaze_array(q, "q"))
 
     def path_lengths(self, q: Any) -> np.ndarray:
         """Muscle-tendon path lengths (..., 6) in m."""
-        flat, lead = as_gazes(q, "q")
-        return _core.path_lengths(self._compiled, flat).reshape(lead + (6,))
+        return _core.path_lengths(self._compiled, as_gaze_array(q, "q"))
 
     def moment_arms(self, q: Any) -> np.ndarray:
         """Moment arms (..., 6, 3) in m, OpenSim's sign: r = -dL/dq."""
-        flat, lead = as_gazes(q, "q")
-        return _core.moment_arms(self._compiled, flat).reshape(lead + (6, 3))
+        return _core.moment_arms(self._compiled, as_gaze_array(q, "q"))
 
     def is_wrapping(self, q: Any) -> np.ndarray:
         """Whether each path touches its wrap sphere (..., 6)."""
@@ -256,11 +248,10 @@ class Model:
 
     def lengthening_speeds(self, q: Any, u: Any) -> np.ndarray:
         """dL/dt (..., 6) in m/s at gazes q with coordinate speeds u (rad/s)."""
-        fq, lead = as_gazes(q, "q")
-        fu, lead_u = as_gazes(u, "u")
-        if lead_u != lead:
-            raise ValueError(f"q and u must have the same shape, got {lead + (3,)} and {lead_u + (3,)}")
-        return _core.lengthening_speeds(self._compiled, fq, fu).reshape(lead + (6,))
+        aq, au = as_gaze_array(q, "q"), as_gaze_array(u, "u")
+        if aq.shape != au.shape:
+            raise ValueError(f"q and u must have the same shape, got {aq.shape} and {au.shape}")
+        return _core.lengthening_speeds(self._compiled, aq, au)
 
     def muscle_forces(self, q: Any, u: Any = (0.0, 0.0, 0.0), activation: Any = (0.0,) * 6) -> dict[str, np.ndarray]:
         """The muscles at one state (the kernel's evaluation): ``tension`` (6,)

@@ -12,13 +12,19 @@ SimbodyEngine::SimbodyEngine(EyeModelPtr model, std::shared_ptr<const Controller
       forces_(system_),
       eye_(matter_, forces_, matter_.Ground(), Transform(), model) {
     eye_.setController(controller_);
+    // one force element: no force-level thread pool (batches run engines in parallel)
+    forces_.setNumberOfThreads(1);
     state_ = system_.realizeTopology();
 }
 
 void SimbodyEngine::toState(double t, const double* x, State& s) const {
+    // whole vectors at once: each of setOneQ/U would invalidate the stages again
     s.setTime(t);
-    eye_.setCoordinates(s, Vec3(x[kQ], x[kQ + 1], x[kQ + 2]));
-    eye_.setSpeeds(s, Vec3(x[kU], x[kU + 1], x[kU + 2]));
+    const int q0 = eye_.globe().getFirstQIndex(s), u0 = eye_.globe().getFirstUIndex(s);
+    Vector& q = s.updQ();
+    for (int k = 0; k < 3; ++k) q[q0 + k] = x[kQ + k];
+    Vector& u = s.updU();
+    for (int k = 0; k < 3; ++k) u[u0 + k] = x[kU + k];
     // raw values: an integrator may overshoot [0, 1] by its error (the muscles clamp)
     Vector& z = forces_.updZ(s);
     for (int i = 0; i < kNumMuscles; ++i) z[eye_.firstActivationIndex() + i] = x[kActivation + i];
@@ -81,11 +87,18 @@ void SimbodyEngine::initialState(double t0, const Vec3& q0, const Vec3& u0,
 }
 
 void SimbodyEngine::sample(double t, const double* x, EyeSample& out) {
-    // the excitations as the force element saw them at this state
-    toState(t, x, state_);
-    system_.realize(state_, Stage::Dynamics);
     Excitations e;
-    for (int i = 0; i < kNumMuscles; ++i) e[i] = eye_.excitation(state_, i);
+    if (controller_->needsSimbodyState()) {
+        toState(t, x, state_);
+        system_.realize(state_, Stage::Velocity);
+        eye_.computeExcitations(state_, e);
+    } else {
+        ControlInput in;
+        in.time = t;
+        in.q = Vec3(x[kQ], x[kQ + 1], x[kQ + 2]);
+        in.u = Vec3(x[kU], x[kU + 1], x[kU + 2]);
+        controller_->computeExcitations(in, e);
+    }
     fillSample(x, e, out);
     desired(t, out);
 }

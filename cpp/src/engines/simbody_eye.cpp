@@ -87,23 +87,44 @@ struct SimbodyEye::Impl {
     // The spatial forces muscle i applies: the pull on the insertion, the
     // contact resultant of the wrap sphere (through the globe centre) and the
     // reactions on the head at the pulley and origin, so that they sum to zero.
-    void applyMuscle(const State& s, int i, const EyeData& d, Vector_<SpatialVec>& bodyForces) const {
+    // Added to the bodies' spatial forces directly (torque about the body
+    // origin, force, in Ground) with the rotations fetched once per evaluation.
+    struct Frames {
+        Rotation R_GE;    // eye (head) frame in Ground
+        Rotation R_GB;    // globe body in Ground
+        Vec3 p_GH_GE;     // from the head body's origin to the eye frame's origin, in Ground
+        MobilizedBodyIndex head, globe;
+    };
+    Frames frames(const State& s) const {
+        const MobilizedBody& h = matter->getMobilizedBody(parent);
+        Frames f;
+        f.R_GE = h.getBodyRotation(s) * X_PE.R();
+        f.R_GB = globe.getBodyRotation(s);
+        f.p_GH_GE = h.getBodyRotation(s) * X_PE.p();
+        f.head = parent;
+        f.globe = globe.getMobilizedBodyIndex();
+        return f;
+    }
+    void applyMuscle(const Frames& f, int i, const EyeData& d, Vector_<SpatialVec>& bodyForces) const {
         const double T = d.muscle[i].fiber.tension;
         const MuscleParameters& m = model->muscle(i);
         const PathGeometry g = muscleGeometry(*model, d, i);
-        const MobilizedBody& head = matter->getMobilizedBody(parent);
-        const Rotation R_GE = head.getBodyRotation(s) * X_PE.R();
-        globe.applyForceToBodyPoint(s, m.insertion, R_GE * (T * g.insertion_direction), bodyForces);
-        globe.applyForceToBodyPoint(s, Vec3(0), R_GE * (-T * (g.pulley_direction + g.insertion_direction)), bodyForces);
+        // on the globe: the pull at the insertion and the sphere's push at the centre (the body origin)
+        const Vec3 pull = f.R_GE * (T * g.insertion_direction);
+        const Vec3 push = f.R_GE * (-T * (g.pulley_direction + g.insertion_direction));
+        bodyForces[f.globe] += SpatialVec((f.R_GB * m.insertion) % pull, pull + push);
+        // on the head: the reactions at the pulley and at the origin
         const Vec3 first = m.pulley - m.origin;
         const double l1 = first.norm();
         Vec3 onPulley = T * g.pulley_direction;
         if (l1 > 0) {
             const Vec3 dir = first / l1;
             onPulley -= T * dir;
-            head.applyForceToBodyPoint(s, X_PE * m.origin, R_GE * (T * dir), bodyForces);
+            const Vec3 F = f.R_GE * (T * dir);
+            bodyForces[f.head] += SpatialVec((f.p_GH_GE + f.R_GE * m.origin) % F, F);
         }
-        head.applyForceToBodyPoint(s, X_PE * m.pulley, R_GE * onPulley, bodyForces);
+        const Vec3 F = f.R_GE * onPulley;
+        bodyForces[f.head] += SpatialVec((f.p_GH_GE + f.R_GE * m.pulley) % F, F);
     }
 };
 
@@ -125,7 +146,8 @@ public:
     void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector& mobilityForces) const override {
         const SimbodyEye::Impl& d = *impl_;
         const EyeData& data = d.data(s, eye_);
-        for (int i = 0; i < kNumMuscles; ++i) d.applyMuscle(s, i, data, bodyForces);
+        const SimbodyEye::Impl::Frames frames = d.frames(s);
+        for (int i = 0; i < kNumMuscles; ++i) d.applyMuscle(frames, i, data, bodyForces);
         for (int k = 0; k < kNumCoordinates; ++k) d.globe.applyOneMobilityForce(s, k, data.tissue_force[k], mobilityForces);
     }
 
@@ -210,6 +232,11 @@ void SimbodyEye::setActivationsToEquilibrium(State& s) const {
 }
 int SimbodyEye::firstActivationIndex() const { return impl_->z0; }
 
+void SimbodyEye::computeExcitations(const State& s, Excitations& e) const {
+    requireStage(s, Stage::Velocity, "SimbodyEye::computeExcitations");
+    impl_->excitations(s, *this, e);
+}
+
 void SimbodyEye::setExcitations(State& s, const Excitations& e) const {
     Vector& v = Value<Vector>::updDowncast(impl_->forces->updDiscreteVariable(s, impl_->excitationVar));
     for (int i = 0; i < kNumMuscles; ++i) {
@@ -278,7 +305,7 @@ Vec3 SimbodyEye::muscleGeneralizedForce(const State& s, int i) const {
     const Impl& d = *impl_;
     const EyeData& data = this->data(s);
     Vector_<SpatialVec> bodyForces(d.matter->getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
-    d.applyMuscle(s, i, data, bodyForces);
+    d.applyMuscle(d.frames(s), i, data, bodyForces);
     Vector f;
     d.matter->multiplyBySystemJacobianTranspose(s, bodyForces, f);
     const int u0 = d.globe.getFirstUIndex(s);

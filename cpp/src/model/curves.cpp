@@ -1,6 +1,9 @@
 #include "eyesim/model/curves.h"
 
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -73,6 +76,47 @@ void cornerControlPoints(double x0, double y0, double dydx0, double x1, double y
     py = {y0, ya, ya, yb, yb, y1};
 }
 
+namespace {
+double hermiteStart(const std::vector<double>& t, const std::vector<double>& dtdx, int nodes, double r, double h) {
+    const int j = std::min(nodes - 1, static_cast<int>(r));
+    const double tau = r - j, tau2 = tau * tau, tau3 = tau2 * tau;
+    return (2 * tau3 - 3 * tau2 + 1) * t[j] + (tau3 - 2 * tau2 + tau) * h * dtdx[j] + (-2 * tau3 + 3 * tau2) * t[j + 1] +
+           (tau3 - tau2) * h * dtdx[j + 1];
+}
+}  // namespace
+
+void SmoothSegmentedCurve::tabulate(Section& sec) {
+    const double width = sec.x_end - sec.x_begin;
+    sec.inv_width = width > 0 ? 1.0 / width : 0.0;
+    // the start's error falls as nodes^-4: measure it at 16 nodes, jump to the
+    // count that law predicts, and double from there if it was optimistic
+    int nodes = 16;
+    for (int pass = 0;; ++pass) {
+        sec.nodes = nodes;
+        sec.t.assign(nodes + 1, 0.5);
+        sec.dtdx.assign(nodes + 1, 0.0);
+        if (!(width > 0)) return;
+        for (int j = 0; j <= nodes; ++j) {
+            const double tj = solveT(sec.x, sec.x_begin + width * j / nodes, static_cast<double>(j) / nodes);
+            const double xd = horner1(sec.x, tj);
+            sec.t[j] = tj;
+            // a vanishing dx/dt (a degenerate corner) only spoils the start; the
+            // fallback in locate() then takes over
+            sec.dtdx[j] = xd > 1e-12 * std::max(1.0, width) ? 1.0 / xd : 0.0;
+        }
+        double worst = 0;
+        for (int j = 0; j < nodes; ++j) {
+            const double exact = solveT(sec.x, sec.x_begin + width * (j + 0.5) / nodes, (j + 0.5) / nodes);
+            worst = std::max(worst, std::abs(hermiteStart(sec.t, sec.dtdx, nodes, j + 0.5, width / nodes) - exact));
+        }
+        if (worst < 1e-7 || nodes >= 1024) return;
+        int next = nodes * 2;
+        if (pass == 0)
+            while (next < 1024 && worst * std::pow(static_cast<double>(nodes) / next, 4) > 0.3e-7) next *= 2;
+        nodes = std::min(next, 1024);
+    }
+}
+
 SmoothSegmentedCurve::SmoothSegmentedCurve(std::vector<ControlPoints> x,
                                            std::vector<ControlPoints> y,
                                            double slope_begin, double slope_end)
@@ -86,17 +130,7 @@ SmoothSegmentedCurve::SmoothSegmentedCurve(std::vector<ControlPoints> x,
         sec.y = toPower(y[s]);
         sec.x_begin = x[s][0];
         sec.x_end = x[s][5];
-        const double width = sec.x_end - sec.x_begin;
-        sec.inv_width = width > 0 ? 1.0 / width : 0.0;
-        for (int j = 0; j <= kNodes; ++j) {
-            const double xj = sec.x_begin + width * j / kNodes;
-            const double tj = width > 0 ? solveT(sec.x, xj, static_cast<double>(j) / kNodes) : 0.5;
-            const double xd = horner1(sec.x, tj);
-            sec.t[j] = tj;
-            // a vanishing dx/dt (a degenerate corner) only spoils the start; the
-            // fallback in locate() then takes over
-            sec.dtdx[j] = xd > 1e-12 * std::max(1.0, width) ? 1.0 / xd : 0.0;
-        }
+        tabulate(sec);
         sections_.push_back(sec);
     }
     x_begin_ = x.front()[0];
@@ -127,14 +161,10 @@ int SmoothSegmentedCurve::locate(double x, double& t) const {
         return s;
     }
     // cubic Hermite start from the table, then two Newton steps: the start is
-    // good to ~1e-6, so the second step's error (~ its correction squared) is
+    // good to 1e-7, so the second step's error (~ its correction squared) is
     // at round-off
-    const double r = std::min(1.0, std::max(0.0, (x - sec.x_begin) * sec.inv_width)) * kNodes;
-    const int j = std::min(kNodes - 1, static_cast<int>(r));
-    const double tau = r - j, h = 1.0 / (sec.inv_width * kNodes);
-    const double tau2 = tau * tau, tau3 = tau2 * tau;
-    double tt = (2 * tau3 - 3 * tau2 + 1) * sec.t[j] + (tau3 - 2 * tau2 + tau) * h * sec.dtdx[j] +
-                (-2 * tau3 + 3 * tau2) * sec.t[j + 1] + (tau3 - tau2) * h * sec.dtdx[j + 1];
+    const double r = std::min(1.0, std::max(0.0, (x - sec.x_begin) * sec.inv_width)) * sec.nodes;
+    double tt = hermiteStart(sec.t, sec.dtdx, sec.nodes, r, 1.0 / (sec.inv_width * sec.nodes));
     tt -= (horner(sec.x, tt) - x) / horner1(sec.x, tt);
     const double step = (horner(sec.x, tt) - x) / horner1(sec.x, tt);
     tt -= step;
@@ -221,9 +251,35 @@ SmoothSegmentedCurve activeForceLengthCurve(const ActiveForceLengthParameters& p
     return SmoothSegmentedCurve(X, Y, 0.0, 0.0);
 }
 
+namespace {
+// Curves are immutable and most models share them (the six muscles of the
+// released model have the same curve parameters; a palsy or a surgery changes
+// other fields): each distinct curve is built once per process.
+template <class P>
+std::vector<double> keyOf(const P& p) {
+    std::vector<double> k;
+    visitFields(p, [&](const char*, const double& v, const char*) { k.push_back(v); });
+    return k;
+}
+
+template <class P>
+const SmoothSegmentedCurve& cached(const P& p, SmoothSegmentedCurve (*build)(const P&)) {
+    static std::mutex mutex;
+    static std::map<std::vector<double>, std::unique_ptr<SmoothSegmentedCurve>> cache;
+    std::vector<double> key = keyOf(p);
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(key);
+    if (it != cache.end()) return *it->second;
+    if (cache.size() >= 4096) cache.clear();  // bounded: a sweep of many curves rebuilds
+    auto curve = std::make_unique<SmoothSegmentedCurve>(build(p));
+    return *cache.emplace(std::move(key), std::move(curve)).first->second;
+}
+}  // namespace
+
 MuscleCurves MuscleCurves::build(const MuscleParameters& p) {
-    return {activeForceLengthCurve(p.active_force_length),
-            passiveForceLengthCurve(p.passive_force_length), forceVelocityCurve(p.force_velocity)};
+    // copies: the cache may be cleared while a model lives on
+    return {cached(p.active_force_length, &activeForceLengthCurve),
+            cached(p.passive_force_length, &passiveForceLengthCurve), cached(p.force_velocity, &forceVelocityCurve)};
 }
 
 PassiveForceLengthParameters resolvedPassiveParameters(const PassiveForceLengthParameters& p) {

@@ -56,6 +56,9 @@ public:
     void setExcitations(SimTK::State& s, const Excitations& e) const;
     /// Index of the first of the six activations in the subsystem's z.
     int firstActivationIndex() const;
+    /// The raw excitations the controller (or the stored ones) gives at this
+    /// state (Stage::Velocity).
+    void computeExcitations(const SimTK::State& s, Excitations& e) const;
 
     // Kinematics: lengths and moment arms need Stage::Position, speeds Velocity.
     double pathLength(const SimTK::State& s, int i) const;

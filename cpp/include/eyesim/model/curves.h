@@ -36,17 +36,19 @@ public:
 
 private:
     using Poly = std::array<double, 6>;  // power-basis coefficients, c0 + c1 t + ...
-    // t(x) tabulated at kNodes + 1 equally spaced x with its slope dt/dx: a
-    // cubic Hermite start within ~1e-6, after which two Newton steps reach
-    // round-off (a single one would need ~1000 nodes per section).
-    static constexpr int kNodes = 32;
+    // t(x) tabulated at `nodes` + 1 equally spaced x with its slope dt/dx;
+    // each section gets as many nodes (16 ... 1024) as keep a cubic Hermite
+    // start within 1e-7 (checked at the midpoints when built), after which two
+    // Newton steps reach round-off (one would need ~1000 nodes everywhere).
     struct Section {
         Poly x, y;
         double x_begin = 0, x_end = 0, inv_width = 0;
-        std::array<double, kNodes + 1> t, dtdx;
+        int nodes = 0;
+        std::vector<double> t, dtdx;
     };
     // The section holding x (x inside the domain) and its parameter t.
     int locate(double x, double& t) const;
+    static void tabulate(Section& s);
 
     std::vector<Section> sections_;
     double x_begin_ = 0, x_end_ = 0, y_begin_ = 0, y_end_ = 0;
