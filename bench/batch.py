@@ -1,7 +1,9 @@
-"""Throughput of simulate_many: 1 and 2 worker threads on both engines
-(median of interleaved repeats), and a Dask LocalCluster.
+"""Throughput of simulate_many: 1 and 2 worker threads on both engines, and a
+Dask LocalCluster. Each repeat runs 1 thread and then 2 threads back to back,
+so that the machine's drift (shared vCPUs, frequency) cancels in the ratio;
+the table gives medians over repeats.
 
-    python bench/batch.py [--runs 48] [--repeats 3]
+    python bench/batch.py [--runs 48] [--repeats 7]
 """
 
 from __future__ import annotations
@@ -19,23 +21,27 @@ CONFIGS = (("closed_form", "rodas4"), ("simbody", "rodas4"), ("closed_form", "do
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=48)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=7)
     args = ap.parse_args()
     model = eyesim.Model.upat()
     ctrls = [eyesim.FixationController(-20 + 40 * k / max(1, args.runs - 1), 5) for k in range(args.runs)]
     rates: dict[tuple[str, str, int], list[float]] = {}
+    ratios: dict[tuple[str, str], list[float]] = {}
     for _ in range(args.repeats):  # interleaved: every configuration once per round
         for engine, integ in CONFIGS:
+            pair = []
             for workers in (1, 2):
                 t = time.perf_counter()
                 eyesim.simulate_many(model, ctrls, workers=workers, engine=engine, integrator=integ)
-                rates.setdefault((engine, integ, workers), []).append(args.runs / (time.perf_counter() - t))
+                pair.append(args.runs / (time.perf_counter() - t))
+                rates.setdefault((engine, integ, workers), []).append(pair[-1])
+            ratios.setdefault((engine, integ), []).append(pair[1] / pair[0])
     rows = []
     for engine, integ in CONFIGS:
-        one = statistics.median(rates[(engine, integ, 1)])
         for workers in (1, 2):
             r = statistics.median(rates[(engine, integ, workers)])
-            rows.append((f"{engine} + {integ}, {workers} thread(s)", r, r / one))
+            rows.append((f"{engine} + {integ}, {workers} thread(s)", r,
+                         1.0 if workers == 1 else statistics.median(ratios[(engine, integ)])))
     try:
         import distributed
 
@@ -49,10 +55,11 @@ def main() -> None:
             rows.append(("closed_form + rodas4, Dask LocalCluster (2 worker processes)", rate, "-"))
     except ImportError:
         rows.append(("Dask LocalCluster", "not installed", ""))
-    text = table((f"simulate_many, {args.runs} 1-s saccades", "runs per second", "vs 1 thread"), rows)
+    text = table((f"simulate_many, {args.runs} 1-s saccades", "runs per second", "vs 1 thread (median of paired ratios)"),
+                 rows)
     print(text)
     update_readme("batch", f"## Batches (`bench/batch.py`)\n\nMachine: {machine()}.\nMedian of {args.repeats} "
-                  f"interleaved rounds.\n\n{text}")
+                  f"rounds, 1 and 2 threads back to back in each.\n\n{text}")
 
 
 if __name__ == "__main__":
