@@ -34,6 +34,7 @@ add_library(eyesim STATIC
   cpp/src/model/parameters.cpp
   cpp/src/model/curves.cpp
   cpp/src/model/eye_model.cpp
+  cpp/src/model/function.cpp
   cpp/src/physics/globe.cpp
   cpp/src/physics/path.cpp
   cpp/src/physics/muscle.cpp
@@ -42,6 +43,9 @@ add_library(eyesim STATIC
   cpp/src/control/controller.cpp
   cpp/src/control/fixation.cpp
   cpp/src/control/prescribed.cpp
+  cpp/src/control/head_motion.cpp
+  cpp/src/control/plant_controller.cpp
+  cpp/src/control/binocular.cpp
   cpp/src/engines/engine.cpp
   cpp/src/engines/closed_form.cpp
   cpp/src/engines/simbody_eye.cpp
@@ -98,6 +102,7 @@ if(EYESIM_BUILD_PYTHON)
     cpp/bindings/evaluate.cpp
     cpp/bindings/curves.cpp
     cpp/bindings/controllers.cpp
+    cpp/bindings/head.cpp
     cpp/bindings/callback.cpp
     cpp/bindings/simulation.cpp
     cpp/bindings/statics.cpp
@@ -112,7 +117,7 @@ if(EYESIM_BUILD_TESTS)
   add_executable(eyesim_tests cpp/tests/test_core.cpp)
   target_link_libraries(eyesim_tests PRIVATE eyesim)
   target_compile_options(eyesim_tests PRIVATE -Wall -Wextra)
-  foreach(group curves paths muscles dynamics embedding integrators simulation statics)
+  foreach(group curves paths muscles dynamics embedding integrators simulation statics moving_pulleys head binocular)
     add_test(NAME ${group} COMMAND eyesim_tests ${group})
   endforeach()
 endif()

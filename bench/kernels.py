@@ -21,6 +21,22 @@ def main() -> None:
                         ("jacobian", "one exact Jacobian with the right-hand side (C++ timing)")):
         per = core.time_kernel(model._compiled, ctrl._core_controller, what, 200000)
         rows.append((label, f"{per * 1e9:.0f} ns"))
+    active = model.with_active_pulleys(0.5)
+    for what, label in (("rhs", "one right-hand side, active pulleys (gain 0.5)"),
+                        ("jacobian", "one exact Jacobian, active pulleys (gain 0.5)")):
+        per = core.time_kernel(active._compiled, ctrl._core_controller, what, 200000)
+        rows.append((label, f"{per * 1e9:.0f} ns"))
+    both = eyesim.Binocular.upat()
+    near = eyesim.BinocularFixation(target_m=(0.25, 0.0, 0.0), onset_s=0.1)
+    single = eyesim.FixationController(7.07, 0.0, onset_s=0.1)
+    wb = median_time(lambda: eyesim.simulate(both, near, duration_s=1.5), 5)
+    ws = median_time(lambda: eyesim.simulate(both.right, single, duration_s=1.5), 5)
+    rows.append(("binocular fixation of a near target, 1.5 s simulated, wall (24 states)", f"{wb * 1e3:.2f} ms"))
+    rows.append(("one eye fixating the same angle, 1.5 s simulated, wall (12 states)", f"{ws * 1e3:.2f} ms"))
+    head = eyesim.HeadMotion.sinusoid(yaw_deg=10, frequency_hz=1)
+    vor = eyesim.FixationController(0, 0, vor=eyesim.VOR(gain=1.0))
+    wh = median_time(lambda: eyesim.simulate(model, vor, duration_s=2.0, head=head), 5)
+    rows.append(("VOR on a +-10 deg, 1 Hz head yaw, 2 s simulated, wall", f"{wh * 1e3:.2f} ms"))
     r = eyesim.simulate(model, ctrl, engine="simbody", integrator="dopri5")
     w = median_time(lambda: eyesim.simulate(model, ctrl, engine="simbody", integrator="dopri5"), 3)
     rows.append(("one right-hand side, SimbodyEye through Simbody (wall / evaluations)",

@@ -77,3 +77,18 @@ def test_plot_a_states_file_without_controls(tmp_path):
                            "UPAT_Eye_Model_Passive_Pulleys_v4_States_v4.sto")
     plot_saccade(r, tmp_path / "v4.png")
     assert_picture(tmp_path / "v4.png")
+
+
+def test_binocular_figure(tmp_path, capsys):
+    """Near, then far and to the right: the figure, both eyes' columns, the .sto."""
+    assert main(["binocular", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "final vergence" in out
+    assert_picture(tmp_path / "binocular.png")
+    import eyesim
+
+    r = eyesim.BinocularResult.load(tmp_path / "binocular.csv")
+    assert r.right.q[-1, 0] < 0 < r.left.q[-1, 0]  # looking right: right eye abducts, left adducts
+    assert (tmp_path / "binocular_states.sto").exists()
+    assert main(["binocular", "--target", "0.1", "-0.5", "0", "0", "--out", str(tmp_path)]) == 2
+    assert "cannot look at it" in capsys.readouterr().err

@@ -63,6 +63,22 @@ def test_vor_keeps_the_gaze_on_target(examples):
     assert moving["max_eye_in_head_deg"] > 9.0
 
 
+def test_vor_example_reproduced_from_python(examples):
+    """The example's head is a Simbody body on a neck pin with the eye 8 cm in
+    front of it, its reflex a C++ controller reading the neck's state; ours is
+    the closed form in the turning head frame with the VOR option: the same
+    gaze error (the eye's offset from the neck does not turn it)."""
+    ref = _vor(examples, "10", "1")
+    head = eyesim.HeadMotion.sinusoid(yaw_deg=10.0, frequency_hz=1.0)
+    r = eyesim.simulate(eyesim.Model.upat(), eyesim.FixationController(0, 0, vor=eyesim.VOR(gain=1.0)),
+                        duration_s=2.0, head=head, accuracy=1e-8)
+    late = r.time > 0.2 + 1e-9
+    gaze = np.degrees(np.abs(r.head_angles[late, 0] + r.q[late, 0])).max()
+    # the example integrates with RK-Merson at 1e-6 and prints 6 decimals
+    assert gaze == pytest.approx(ref["max_gaze_error_deg"], abs=1e-4)
+    assert np.degrees(np.abs(r.q[:, 0]).max()) == pytest.approx(ref["max_eye_in_head_deg"], abs=1e-4)
+
+
 def test_plain_cmake_install_prefix(tmp_path):
     build, prefix = tmp_path / "core", tmp_path / "prefix"
     subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), *GENERATOR, "-DEYESIM_BUILD_PYTHON=OFF"],

@@ -49,11 +49,11 @@ def test_globe_orientation_equals_opensim(osim, released_v2):
         m.realizePosition(s)
         R = body.getTransformInGround(s).R()
         ref = np.array([[R.get(r, c) for c in range(3)] for r in range(3)])
-        np.testing.assert_allclose(eyesim._core.globe_rotation(tuple(q)), ref, atol=1e-14)
+        np.testing.assert_allclose(eyesim.Model.upat().rotation(q), ref, atol=1e-14)
 
 
 def test_sign_conventions(model):
-    rot = eyesim._core.globe_rotation
+    rot = model.rotation
     gaze = lambda q: rot(q)[:, 0]  # line of sight  # noqa: E731
     assert gaze((0.2, 0, 0))[2] < 0  # +add_abd turns the gaze medially (-z): adduction
     assert gaze((0, 0.2, 0))[1] > 0  # +sup_inf raises it: elevation

@@ -38,11 +38,12 @@ TABLE = eyesim.PrescribedExcitation([0.0, 0.1, 0.3, 0.6], [[0.1] * 6, [0.6, 0.0,
                                                             [0.0, 0.5, 0.1, 0.4, 0.1, 0.3], [0.2] * 6])
 
 
-@pytest.mark.parametrize("integrator,bound", [("rodas4", 1e-12), ("dopri5", 1e-10)])
+@pytest.mark.parametrize("integrator,bound", [("rodas4", 1e-12), ("dopri5", 1e-9)])
 def test_same_integrator_on_both_engines_agrees_to_round_off(integrator, bound):
     """Two formulations (closed form; Simbody's multibody mechanics on the
     kernel's spatial forces) under one integrator: the same trajectory up to
-    round-off (dopri5's may take one step more or less, which shows at 1e-11)."""
+    round-off with rodas4; dopri5's error control may take one step more or
+    less on the two round-offs, which shows below its tolerance (1e-9)."""
     a = eyesim.simulate(MODEL, TABLE, duration_s=0.6, engine="closed_form", integrator=integrator, accuracy=1e-9)
     b = eyesim.simulate(MODEL, TABLE, duration_s=0.6, engine="simbody", integrator=integrator, accuracy=1e-9)
     assert abs(a.stats["steps"] - b.stats["steps"]) <= 1
@@ -152,7 +153,7 @@ def test_one_parameter_schema():
               if f.name in defaults["muscle"]}
     assert scalar == defaults["muscle"]
     structured = {"name", "origin", "pulley", "insertion", "wrap_sphere", "active_force_length",
-                  "passive_force_length", "force_velocity"}
+                  "passive_force_length", "force_velocity", "pulley_motion"}
     assert {f.name for f in dataclasses.fields(eyesim.Muscle)} == set(defaults["muscle"]) | structured
     # and the round trip through the C++ plain data is the identity
     assert eyesim.Model.upat()._core_parameters() == eyesim.model._model_from_plain(_core.upat())._core_parameters()

@@ -70,6 +70,22 @@ BAD_INPUTS = [
     ("simulate_many bad duration", lambda: eyesim.simulate_many(MODEL, [eyesim.FixationController(1, 0)], duration_s=-1), ValueError, "duration_s"),
     ("load_osim missing file", lambda: eyesim.load_osim("/nonexistent/m.osim"), FileNotFoundError, "no such"),
     ("simulate_many workers = 0", lambda: eyesim.simulate_many(MODEL, [eyesim.FixationController(1, 0)], workers=0), ValueError, "workers"),
+    ("Binocular with two right eyes", lambda: eyesim.Binocular(MODEL, MODEL), ValueError, "left must be a left eye"),
+    ("Binocular interocular_distance_m = 0", lambda: eyesim.Binocular(MODEL, MODEL.mirrored(), 0.0), ValueError, "interocular_distance_m"),
+    ("BinocularFixation target behind the eyes", lambda: eyesim.simulate(eyesim.Binocular.upat(), eyesim.BinocularFixation(target_m=(-1, 0, 0)), duration_s=0.01), ValueError, "cannot look at it"),
+    ("BinocularFixation target of 2 numbers", lambda: eyesim.BinocularFixation(target_m=(1, 0)), ValueError, "3 finite"),
+    ("BinocularFixation on one eye", lambda: eyesim.simulate(MODEL, eyesim.BinocularFixation(target_m=(1, 0, 0)), duration_s=0.01), TypeError, "two eyes"),
+    ("simulate initial_q for three eyes", lambda: eyesim.simulate(eyesim.Binocular.upat(), eyesim.BinocularFixation(target_m=(1, 0, 0)), initial_q=np.zeros((3, 3))), ValueError, "initial_q"),
+    ("HeadMotion table of one sample", lambda: eyesim.HeadMotion.table([0.0], [[0, 0, 0]]), ValueError, "time_s"),
+    ("HeadMotion NaN amplitude", lambda: eyesim.HeadMotion.sinusoid(yaw_deg=math.nan), ValueError, "yaw_deg"),
+    ("simulate head that is not a HeadMotion", lambda: eyesim.simulate(MODEL, eyesim.FixationController(1, 0), head=3), TypeError, "head"),
+    ("VOR negative gain", lambda: eyesim.VOR(gain=-1), ValueError, "VOR gain"),
+    ("Function of an unknown type", lambda: eyesim.Function("GCVSpline", x=(0, 1), y=(0, 1)), ValueError, "Function.type"),
+    ("Function knots not increasing", lambda: eyesim.Function("SimmSpline", x=(0, 0), y=(0, 1)), ValueError, "increase"),
+    ("PulleyMotion functions without z", lambda: eyesim.PulleyMotion(kind="functions", x=eyesim.Function.constant(0), y=eyesim.Function.constant(0)), TypeError, "needs z"),
+    ("with_active_pulleys gain = 2", lambda: MODEL.with_active_pulleys(2.0), ValueError, "gain"),
+    ("moving pulley inside the wrap sphere", lambda: MODEL.with_muscle("LR", pulley_motion=eyesim.PulleyMotion.functions("add_abd", *(eyesim.Function.constant(0.001),) * 3)).path_lengths(np.zeros(3)), ValueError, "outside the wrap sphere"),
+    ("mirrored model's side set wrong", lambda: eyesim.Model(**{**{f: getattr(MODEL, f) for f in ("globe", "muscles", "tissue")}, "side": "up"}), ValueError, "side"),
 ]
 
 

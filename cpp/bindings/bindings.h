@@ -23,6 +23,7 @@ void bindKinematics(py::module_& m);
 void bindEvaluate(py::module_& m);
 void bindCurves(py::module_& m);
 void bindControllers(py::module_& m);
+void bindHead(py::module_& m);
 void bindSimulation(py::module_& m);
 void bindStatics(py::module_& m);
 void bindTiming(py::module_& m);

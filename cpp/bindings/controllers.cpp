@@ -4,6 +4,8 @@
 #include "eyesim/control/controller.h"
 #include "eyesim/control/fixation.h"
 #include "eyesim/control/prescribed.h"
+#include "eyesim/control/binocular.h"
+#include "eyesim/control/plant_controller.h"
 
 namespace eyesim_py {
 
@@ -46,17 +48,23 @@ void bindControllers(py::module_& m) {
         .def_readwrite("kp_torsion", &PDGains::kp_torsion)
         .def_readwrite("kd_torsion", &PDGains::kd_torsion);
 
+    py::class_<Vor>(m, "Vor")
+        .def(py::init([](double gain, double latency) { return Vor{gain, latency}; }), py::arg("gain"), py::arg("latency"))
+        .def_readonly("gain", &Vor::gain)
+        .def_readonly("latency", &Vor::latency);
+
     py::class_<FixationController, Controller, std::shared_ptr<FixationController>>(m, "FixationController")
-        .def(py::init<double, double, double, double, const PDGains&>(), py::arg("horizontal"),
-             py::arg("vertical"), py::arg("velocity"), py::arg("onset"), py::arg("gains"));
+        .def(py::init<double, double, double, double, const PDGains&, const Vor&>(), py::arg("horizontal"),
+             py::arg("vertical"), py::arg("velocity"), py::arg("onset"), py::arg("gains"), py::arg("vor") = Vor());
 
     py::class_<GazePlan, Controller, std::shared_ptr<GazePlan>>(m, "GazePlan")
-        .def(py::init([](const std::vector<std::array<double, 3>>& rows, double velocity, const PDGains& g) {
+        .def(py::init([](const std::vector<std::array<double, 3>>& rows, double velocity, const PDGains& g,
+                         const Vor& vor) {
                  std::vector<GazePlan::Fixation> f;
                  for (const auto& r : rows) f.push_back({r[0], r[1], r[2]});
-                 return std::make_shared<GazePlan>(std::move(f), velocity, g);
+                 return std::make_shared<GazePlan>(std::move(f), velocity, g, vor);
              }),
-             py::arg("fixations"), py::arg("velocity"), py::arg("gains"));
+             py::arg("fixations"), py::arg("velocity"), py::arg("gains"), py::arg("vor") = Vor());
 
     py::class_<PrescribedExcitation, Controller, std::shared_ptr<PrescribedExcitation>>(m, "PrescribedExcitation")
         .def(py::init([](const DoubleArray& t, const DoubleArray& e) {
@@ -75,6 +83,57 @@ void bindControllers(py::module_& m) {
 
     py::class_<CallbackController, Controller, std::shared_ptr<CallbackController>>(m, "CallbackController")
         .def(py::init<py::function>(), py::arg("fn"));
+
+    // controllers of two eyes (Independent is built per run from two Controllers: simulation.cpp)
+    py::class_<PlantController, std::shared_ptr<PlantController>>(m, "PlantController")
+        .def("excitations", [](const PlantController& c, double t, const std::vector<std::array<double, 3>>& q,
+                               const std::vector<std::array<double, 3>>& u) {
+            if (static_cast<int>(q.size()) != c.eyes() || static_cast<int>(u.size()) != c.eyes())
+                throw py::value_error("q and u need one row per eye");
+            PlantInput in;
+            in.eyes = c.eyes();
+            for (int i = 0; i < in.eyes; ++i) {
+                in.eye[i].time = t;
+                in.eye[i].q = toVec3(q[i]);
+                in.eye[i].u = toVec3(u[i]);
+            }
+            PlantExcitations e;
+            c.computeExcitations(in, e);
+            return std::vector<Excitations>(e.begin(), e.begin() + in.eyes);
+        }, py::arg("t"), py::arg("q"), py::arg("u"));
+
+    py::class_<BinocularFixation, PlantController, std::shared_ptr<BinocularFixation>>(m, "BinocularFixation")
+        .def(py::init([](const std::vector<std::pair<double, std::array<double, 3>>>& targets,
+                         const std::array<std::array<double, 3>, 2>& centres,
+                         const std::array<std::array<std::array<double, 3>, 3>, 2>& axes, const PDGains& version,
+                         const PDGains& vergence, double version_velocity, double vergence_velocity, const Vor& vor) {
+                 std::vector<BinocularFixation::Target> t;
+                 for (const auto& r : targets) t.push_back({r.first, toVec3(r.second)});
+                 BinocularGeometry g;
+                 for (int i = 0; i < 2; ++i) {
+                     g.centre[i] = toVec3(centres[i]);
+                     for (int k = 0; k < 3; ++k) g.axes[i][k] = toVec3(axes[i][k]);
+                 }
+                 BinocularFixation::Options o;
+                 o.version = version;
+                 o.vergence = vergence;
+                 o.version_velocity = version_velocity;
+                 o.vergence_velocity = vergence_velocity;
+                 o.vor = vor;
+                 return std::make_shared<BinocularFixation>(std::move(t), g, o);
+             }),
+             py::arg("targets"), py::arg("centres"), py::arg("axes"), py::arg("version_gains"),
+             py::arg("vergence_gains"), py::arg("version_velocity"), py::arg("vergence_velocity"), py::arg("vor"))
+        .def("plan", [](const BinocularFixation& c, double t) {
+            SimTK::Vec4 x, xd, xdd;
+            c.plan(t, x, xd, xdd);
+            return py::make_tuple(std::array<double, 4>{x[0], x[1], x[2], x[3]},
+                                  std::array<double, 4>{xd[0], xd[1], xd[2], xd[3]});
+        }, "(version_h, version_v, vergence_h, vergence_v) and their rates at t, rad and rad/s.");
+    m.def("version_vergence", [](const std::array<double, 3>& right, const std::array<double, 3>& left) {
+        const SimTK::Vec4 v = versionVergence(toVec3(right), toVec3(left));
+        return std::array<double, 4>{v[0], v[1], v[2], v[3]};
+    });
 }
 
 }  // namespace eyesim_py

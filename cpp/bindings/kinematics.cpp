@@ -1,5 +1,6 @@
 // Kinematics over gazes (N, 3): path lengths, moment arms, wrap flags,
-// lengthening speeds; one path's geometry; the globe's rotation.
+// lengthening speeds; one path's geometry; the globe's rotation and the
+// gaze that looks along a direction.
 #include "bindings.h"
 #include "eyesim/physics/evaluate.h"
 
@@ -100,21 +101,35 @@ void bindKinematics(py::module_& m) {
         out["wrapping"] = md.path.wrapping;
         out["arc_angle"] = md.path.arc_angle;
         out["origin"] = toTuple(mp.origin);
-        out["pulley"] = toTuple(mp.pulley);
+        out["pulley"] = toTuple(md.pulley.point);  // where it is at this gaze (it may move)
         out["insertion"] = toTuple(md.insertion);
         out["tangent_pulley_side"] = toTuple(g.tangent_pulley_side);
         out["tangent_insertion_side"] = toTuple(g.tangent_insertion_side);
         out["insertion_direction"] = toTuple(g.insertion_direction);
         return out;
     }, py::arg("model"), py::arg("muscle"), py::arg("q"), "Geometry of one muscle path in the head frame.");
-    m.def("globe_rotation", [](const std::array<double, 3>& q) {
+    m.def("rotations", [](const EyeModel& model, const DoubleArray& q) {
+        py::ssize_t n;
+        std::vector<py::ssize_t> lead;
+        const double* d = gazeRows(q, n, lead);
+        py::array_t<double> out(shapeOf(lead, {3, 3}));
+        double* o = out.mutable_data();
         GlobeKinematics g;
-        globeKinematics(toVec3(q), SimTK::Vec3(0), g);
-        py::array_t<double> out({3, 3});
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c) out.mutable_at(r, c) = g.R(r, c);
+        for (py::ssize_t j = 0; j < n; ++j) {
+            globeKinematics(model.axes(), SimTK::Vec3(d[3 * j], d[3 * j + 1], d[3 * j + 2]), SimTK::Vec3(0), g);
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c) o[9 * j + 3 * r + c] = g.R(r, c);
+        }
         return out;
-    });
+    }, py::arg("model"), py::arg("q"), "The globe's orientation in the head (..., 3, 3).");
+    m.def("gaze_angles", [](const EyeModel& model, const std::array<double, 3>& direction) {
+        try {
+            const SimTK::Vec2 a = gazeAngles(model.axes(), toVec3(direction));
+            return std::array<double, 2>{a[0], a[1]};
+        } catch (const std::domain_error& e) {
+            throw py::value_error(e.what());
+        }
+    }, py::arg("model"), py::arg("direction"), "(add_abd, sup_inf) that turn the line of sight onto a direction.");
 }
 
 }  // namespace eyesim_py

@@ -9,6 +9,7 @@ PYBIND11_MODULE(_core, m) {
     eyesim_py::bindEvaluate(m);
     eyesim_py::bindCurves(m);
     eyesim_py::bindControllers(m);
+    eyesim_py::bindHead(m);
     eyesim_py::bindSimulation(m);
     eyesim_py::bindStatics(m);
     eyesim_py::bindTiming(m);

@@ -73,15 +73,145 @@ py::list list3(const SimTK::Vec3& v) {
     return l;
 }
 
+std::vector<double> numbers(const py::handle& v, const std::string& what) {
+    if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v)) throw py::type_error(what + " must be a list of numbers");
+    std::vector<double> out;
+    for (auto x : py::reinterpret_borrow<py::sequence>(v)) out.push_back(number(x, what));
+    return out;
+}
+
+// An OpenSim function as plain data: {"type": OpenSim's tag, and its
+// "value", "coefficients" or "x"/"y" knots}.
+Function functionFromDict(const py::handle& h, const std::string& what) {
+    if (!py::isinstance<py::dict>(h)) throw py::type_error(what + " must be a table {type: ..., ...}");
+    py::dict d = py::reinterpret_borrow<py::dict>(h);
+    if (!d.contains("type")) throw py::value_error(what + " needs a type");
+    const std::string type = py::str(d["type"]);
+    auto need = [&](const char* key) -> py::handle {
+        if (!d.contains(key)) throw py::value_error(what + " (" + type + ") needs " + key);
+        return d[key];
+    };
+    try {
+        if (type == "Constant") return Function::constant(number(need("value"), what + ".value"));
+        if (type == "LinearFunction") {
+            const std::vector<double> c = numbers(need("coefficients"), what + ".coefficients");
+            if (c.size() != 2) throw py::value_error(what + ".coefficients must be (slope, intercept)");
+            return Function::linear(c[0], c[1]);
+        }
+        if (type == "PolynomialFunction") return Function::polynomial(numbers(need("coefficients"), what + ".coefficients"));
+        Function::Kind kind;
+        if (type == "SimmSpline") kind = Function::Kind::SimmSpline;
+        else if (type == "NaturalCubicSpline") kind = Function::Kind::NaturalCubicSpline;
+        else if (type == "PiecewiseLinearFunction") kind = Function::Kind::PiecewiseLinear;
+        else
+            throw py::value_error(what + ".type must be Constant, LinearFunction, PolynomialFunction, SimmSpline, "
+                                         "NaturalCubicSpline or PiecewiseLinearFunction, not '" + type + "'");
+        return Function::table(kind, numbers(need("x"), what + ".x"), numbers(need("y"), what + ".y"));
+    } catch (const std::invalid_argument& e) {
+        throw py::value_error(what + ": " + e.what());
+    }
+}
+
+py::dict functionToDict(const Function& f) {
+    py::dict d;
+    d["type"] = f.tag();
+    switch (f.kind()) {
+    case Function::Kind::Constant: d["value"] = f.coefficients()[0]; break;
+    case Function::Kind::Linear:
+    case Function::Kind::Polynomial: d["coefficients"] = f.coefficients(); break;
+    default: d["x"] = f.x(); d["y"] = f.y();
+    }
+    return d;
+}
+
+int coordinateIndex(const py::handle& v, const std::string& what) {
+    for (int k = 0; k < kNumCoordinates; ++k)
+        if (py::isinstance<py::str>(v) && std::string(py::str(v)) == coordinateName(k)) return k;
+    throw py::value_error(what + " must be add_abd, sup_inf or inc_exc, not " + std::string(py::repr(v)));
+}
+
+// {"kind": "fixed"} | {"kind": "functions", "coordinate": name, "x": f, "y": f,
+// "z": f} | {"kind": "follows", "gain": g}
+PulleyMotion pulleyMotionFromDict(const py::handle& h, const std::string& what) {
+    if (!py::isinstance<py::dict>(h)) throw py::type_error(what + " must be a table {kind: ...}");
+    py::dict d = py::reinterpret_borrow<py::dict>(h);
+    const std::string kind = d.contains("kind") ? std::string(py::str(d["kind"])) : "";
+    PulleyMotion pm;
+    auto only = [&](std::initializer_list<const char*> keys) {
+        for (auto item : d) {
+            const std::string key = py::str(item.first);
+            bool ok = false;
+            for (const char* k : keys) ok = ok || key == k;
+            if (!ok) throw py::value_error(what + " (" + kind + ") has no entry " + key);
+        }
+    };
+    if (kind == "fixed") {
+        only({"kind"});
+    } else if (kind == "functions") {
+        only({"kind", "coordinate", "x", "y", "z"});
+        pm.kind = PulleyMotion::Kind::Functions;
+        if (!d.contains("coordinate")) throw py::value_error(what + " needs its coordinate");
+        pm.coordinate = coordinateIndex(d["coordinate"], what + ".coordinate");
+        const char* axes[3] = {"x", "y", "z"};
+        for (int k = 0; k < 3; ++k) {
+            if (!d.contains(axes[k])) throw py::value_error(what + " needs " + axes[k]);
+            pm.location[k] = functionFromDict(d[axes[k]], what + "." + axes[k]);
+        }
+    } else if (kind == "follows") {
+        only({"kind", "gain"});
+        pm.kind = PulleyMotion::Kind::Follows;
+        if (!d.contains("gain")) throw py::value_error(what + " needs its gain");
+        pm.gain = number(d["gain"], what + ".gain");
+    } else {
+        throw py::value_error(what + ".kind must be fixed, functions or follows, not '" + kind + "'");
+    }
+    return pm;
+}
+
+py::dict pulleyMotionToDict(const PulleyMotion& pm) {
+    py::dict d;
+    switch (pm.kind) {
+    case PulleyMotion::Kind::Fixed: d["kind"] = "fixed"; break;
+    case PulleyMotion::Kind::Functions:
+        d["kind"] = "functions";
+        d["coordinate"] = coordinateName(pm.coordinate);
+        d["x"] = functionToDict(pm.location[0]);
+        d["y"] = functionToDict(pm.location[1]);
+        d["z"] = functionToDict(pm.location[2]);
+        break;
+    case PulleyMotion::Kind::Follows:
+        d["kind"] = "follows";
+        d["gain"] = pm.gain;
+        break;
+    }
+    return d;
+}
+
 }  // namespace
 
 Parameters parametersFromDict(const py::dict& d) {
     Parameters p;
     for (auto item : d) {
         const std::string key = py::str(item.first);
-        if (key != "globe" && key != "muscles" && key != "tissue" && key != "wrap_sphere_radius" && key != "wrap_arc")
+        if (key != "globe" && key != "muscles" && key != "tissue" && key != "wrap_sphere_radius" && key != "wrap_arc" &&
+            key != "joint_axes" && key != "coordinate_ranges" && key != "moving_point_rule")
             throw py::value_error("unknown model entry " + key +
-                                  "; entries are globe, muscles, tissue, wrap_sphere_radius, wrap_arc");
+                                  "; entries are globe, muscles, tissue, wrap_sphere_radius, wrap_arc, joint_axes, "
+                                  "coordinate_ranges, moving_point_rule");
+    }
+    if (d.contains("joint_axes")) {
+        py::sequence a = d["joint_axes"].cast<py::sequence>();
+        if (py::len(a) != 3) throw py::value_error("joint_axes must be three unit vectors");
+        for (int k = 0; k < 3; ++k) p.joint_axes[k] = point(a[k], "joint_axes[" + std::to_string(k) + "]");
+    }
+    if (d.contains("coordinate_ranges")) {
+        py::sequence r = d["coordinate_ranges"].cast<py::sequence>();
+        if (py::len(r) != 3) throw py::value_error("coordinate_ranges must be three (low, high) pairs, rad");
+        for (int k = 0; k < 3; ++k) {
+            const std::vector<double> lh = numbers(r[k], std::string("coordinate_ranges[") + coordinateName(k) + "]");
+            if (lh.size() != 2) throw py::value_error(std::string("coordinate_ranges[") + coordinateName(k) + "] must be (low, high)");
+            p.coordinate_ranges[k] = {lh[0], lh[1]};
+        }
     }
     if (d.contains("globe")) fromDict(d["globe"], p.globe, "globe");
     if (d.contains("tissue")) fromDict(d["tissue"], p.tissue, "tissue");
@@ -97,6 +227,12 @@ Parameters parametersFromDict(const py::dict& d) {
         if (rule == "geodesic") p.wrap_arc = WrapArc::Geodesic;
         else if (rule == "opensim_chords") p.wrap_arc = WrapArc::OpenSimChords;
         else throw py::value_error("wrap_arc must be 'geodesic' or 'opensim_chords', not '" + rule + "'");
+    }
+    if (d.contains("moving_point_rule")) {
+        const std::string rule = py::str(d["moving_point_rule"]);
+        if (rule == "exact") p.moving_point_rule = MovingPointRule::Exact;
+        else if (rule == "opensim") p.moving_point_rule = MovingPointRule::OpenSim;
+        else throw py::value_error("moving_point_rule must be 'exact' or 'opensim', not '" + rule + "'");
     }
     if (!d.contains("muscles")) throw py::value_error("a model needs its six muscles");
     py::sequence ms = d["muscles"].cast<py::sequence>();
@@ -123,6 +259,7 @@ Parameters parametersFromDict(const py::dict& d) {
             } else if (key == "active_force_length") fromDict(item.second, m.active_force_length, w + ".active_force_length");
             else if (key == "passive_force_length") fromDict(item.second, m.passive_force_length, w + ".passive_force_length");
             else if (key == "force_velocity") fromDict(item.second, m.force_velocity, w + ".force_velocity");
+            else if (key == "pulley_motion") m.pulley_motion = pulleyMotionFromDict(item.second, w + ".pulley_motion");
             else scalars[item.first] = item.second;
         }
         fromDict(scalars, m, w);
@@ -145,12 +282,21 @@ py::dict parametersToDict(const Parameters& p) {
         md["active_force_length"] = toDict(m.active_force_length);
         md["passive_force_length"] = toDict(m.passive_force_length);
         md["force_velocity"] = toDict(m.force_velocity);
+        md["pulley_motion"] = pulleyMotionToDict(m.pulley_motion);
         ms.append(md);
     }
     d["muscles"] = ms;
     d["tissue"] = toDict(p.tissue);
     d["wrap_sphere_radius"] = py::make_tuple(p.wrap_spheres[0].radius, p.wrap_spheres[1].radius);
     d["wrap_arc"] = p.wrap_arc == WrapArc::Geodesic ? "geodesic" : "opensim_chords";
+    d["moving_point_rule"] = p.moving_point_rule == MovingPointRule::Exact ? "exact" : "opensim";
+    py::list axes, ranges;
+    for (int k = 0; k < 3; ++k) {
+        axes.append(list3(p.joint_axes[k]));
+        ranges.append(py::make_tuple(p.coordinate_ranges[k][0], p.coordinate_ranges[k][1]));
+    }
+    d["joint_axes"] = axes;
+    d["coordinate_ranges"] = ranges;
     return d;
 }
 
@@ -170,6 +316,21 @@ void bindParameters(py::module_& m) {
         d["force_velocity"] = toDict(ForceVelocityParameters());
         return d;
     }, "Every parameter's default, from the C++ structs (the one copy of them).");
+    m.def("mirrored", [](const py::dict& d) { return parametersToDict(mirrored(parametersFromDict(d))); },
+          "The mirror image of an eye (plain data in, plain data out).");
+    m.def("function_values", [](const py::dict& f, const DoubleArray& v, int derivative) {
+        const Function fn = functionFromDict(f, "function");
+        if (derivative < 0 || derivative > 2) throw py::value_error("derivative must be 0, 1 or 2");
+        py::array_t<double> out(v.size());
+        double* o = out.mutable_data();
+        for (py::ssize_t j = 0; j < v.size(); ++j) {
+            double y[3];
+            fn.evaluate(v.data()[j], y[0], y[1], y[2]);
+            o[j] = y[derivative];
+        }
+        return out;
+    }, py::arg("function"), py::arg("v"), py::arg("derivative") = 0,
+          "An OpenSim function (as plain data) or one of its first two derivatives at v (1-D).");
     m.def("units", []() {
         py::dict d;
         d["globe"] = unitsOf<GlobeParameters>();

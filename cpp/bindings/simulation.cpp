@@ -6,6 +6,9 @@
 
 #include "bindings.h"
 #include "callback.h"
+#include <tuple>
+
+#include "eyesim/control/plant_controller.h"
 #include "eyesim/driver/simulate.h"
 
 namespace eyesim_py {
@@ -18,10 +21,52 @@ struct CancelToken {
     std::atomic<bool> flag{false};
 };
 
-py::dict simulate(std::shared_ptr<const EyeModel> model, std::shared_ptr<const Controller> controller, double duration,
-                  double output_step, double accuracy, const std::string& engine, const std::string& integrator,
-                  const std::array<double, 3>& initial_q, const std::array<double, 3>& initial_u,
-                  const std::array<double, kNumMuscles>& initial_activation, long max_steps, bool outputs,
+using Start = std::tuple<std::array<double, 3>, std::array<double, 3>, std::array<double, kNumMuscles>>;
+
+py::dict eyeRecord(EyeRecord&& r, py::ssize_t n, bool outputs) {
+    const py::ssize_t m = kNumMuscles;
+    py::dict out;
+    out["q"] = adopt(std::move(r.q), {n, 3});
+    out["u"] = adopt(std::move(r.u), {n, 3});
+    out["activation"] = adopt(std::move(r.activation), {n, m});
+    out["excitation"] = adopt(std::move(r.excitation), {n, m});
+    if (outputs) {
+        out["tissue_torque"] = adopt(std::move(r.tissue_torque), {n, 3});
+        out["force"] = adopt(std::move(r.force), {n, m});
+        out["fiber_length"] = adopt(std::move(r.fiber_length), {n, m});
+        out["fiber_velocity"] = adopt(std::move(r.fiber_velocity), {n, m});
+        out["path_length"] = adopt(std::move(r.path_length), {n, m});
+    }
+    if (r.has_desired) {
+        out["desired_q"] = adopt(std::move(r.desired_q), {n, 3});
+        out["desired_u"] = adopt(std::move(r.desired_u), {n, 3});
+    }
+    return out;
+}
+
+// controller: a Controller (one eye), a list of one Controller per eye
+// (Independent), or a PlantController. A Python callback gets an error slot
+// of its own for this run.
+std::shared_ptr<const PlantController> plantController(const py::object& c, std::size_t eyes,
+                                                       std::vector<std::shared_ptr<const CallbackController>>& callbacks) {
+    auto own = [&](std::shared_ptr<const Controller> one) -> std::shared_ptr<const Controller> {
+        if (auto cb = std::dynamic_pointer_cast<const CallbackController>(one)) {
+            callbacks.push_back(cb->forRun());
+            return callbacks.back();
+        }
+        return one;
+    };
+    if (py::isinstance<PlantController>(c)) return c.cast<std::shared_ptr<const PlantController>>();
+    if (py::isinstance<Controller>(c)) return std::make_shared<OneEye>(own(c.cast<std::shared_ptr<const Controller>>()));
+    auto list = c.cast<std::vector<std::shared_ptr<const Controller>>>();
+    if (list.size() != 2 || eyes != 2) throw py::value_error("Independent needs one controller per eye of a binocular model");
+    return std::make_shared<Independent>(own(list[0]), own(list[1]));
+}
+
+py::dict simulate(const std::vector<std::shared_ptr<const EyeModel>>& models, const py::object& controller,
+                  double duration, double output_step, double accuracy, const std::string& engine,
+                  const std::string& integrator, const std::vector<Start>& initial,
+                  std::shared_ptr<const HeadMotion> head, long max_steps, bool outputs,
                   std::shared_ptr<CancelToken> cancel) {
     SimulationOptions o;
     o.duration = duration;
@@ -29,18 +74,21 @@ py::dict simulate(std::shared_ptr<const EyeModel> model, std::shared_ptr<const C
     o.accuracy = accuracy;
     o.engine = engine;
     o.integrator = integrator;
-    o.initial_q = toVec3(initial_q);
-    o.initial_u = toVec3(initial_u);
-    o.initial_activation = initial_activation;
+    if (initial.size() != models.size()) throw py::value_error("one initial state per eye");
+    for (std::size_t i = 0; i < initial.size() && i < static_cast<std::size_t>(kMaxEyes); ++i) {
+        o.initial[i].q = toVec3(std::get<0>(initial[i]));
+        o.initial[i].u = toVec3(std::get<1>(initial[i]));
+        o.initial[i].activation = std::get<2>(initial[i]);
+    }
+    o.head = std::move(head);
     o.max_steps = max_steps;
     o.outputs = outputs;
     validate(o);
-    // a callback gets an error slot of its own for this run
-    std::shared_ptr<const CallbackController> callback;
-    if (auto cb = std::dynamic_pointer_cast<const CallbackController>(controller)) {
-        callback = cb->forRun();
-        controller = callback;
-    }
+    std::vector<std::shared_ptr<const CallbackController>> callbacks;
+    std::shared_ptr<const PlantController> plant = plantController(controller, models.size(), callbacks);
+    auto rethrow = [&]() {
+        for (const auto& cb : callbacks) cb->rethrowPending();  // the Python exception, not our wrapper
+    };
     // signals reach Python only in the main thread and with the GIL: look
     // every 50 ms of wall time, the cancel flag at every step
     std::unique_ptr<py::error_already_set> signal;
@@ -60,31 +108,21 @@ py::dict simulate(std::shared_ptr<const EyeModel> model, std::shared_ptr<const C
     SimulationResult r;
     try {
         py::gil_scoped_release release;
-        r = eyesim::simulate(std::move(model), std::move(controller), o);
+        std::vector<EyeModelPtr> eyes(models.begin(), models.end());
+        r = eyesim::simulate(std::move(eyes), std::move(plant), o);
     } catch (const std::exception&) {
-        if (callback) callback->rethrowPending();  // the Python exception, not our wrapper
+        rethrow();
         throw;
     }
     if (signal) throw *signal;
-    if (callback) callback->rethrowPending();
-    const py::ssize_t n = r.samples, m = kNumMuscles;
+    rethrow();
+    const py::ssize_t n = r.samples;
     py::dict out;
     out["time"] = adopt(std::move(r.time), {n});
-    out["q"] = adopt(std::move(r.q), {n, 3});
-    out["u"] = adopt(std::move(r.u), {n, 3});
-    out["activation"] = adopt(std::move(r.activation), {n, m});
-    out["excitation"] = adopt(std::move(r.excitation), {n, m});
-    if (outputs) {
-        out["tissue_torque"] = adopt(std::move(r.tissue_torque), {n, 3});
-        out["force"] = adopt(std::move(r.force), {n, m});
-        out["fiber_length"] = adopt(std::move(r.fiber_length), {n, m});
-        out["fiber_velocity"] = adopt(std::move(r.fiber_velocity), {n, m});
-        out["path_length"] = adopt(std::move(r.path_length), {n, m});
-    }
-    if (r.has_desired) {
-        out["desired_q"] = adopt(std::move(r.desired_q), {n, 3});
-        out["desired_u"] = adopt(std::move(r.desired_u), {n, 3});
-    }
+    py::list eyes;
+    for (EyeRecord& e : r.eyes) eyes.append(eyeRecord(std::move(e), n, outputs));
+    out["eyes"] = eyes;
+    if (!r.head_angles.empty()) out["head_angles"] = adopt(std::move(r.head_angles), {n, 3});
     py::dict stats;
     stats["engine"] = r.engine;
     stats["integrator"] = r.integrator;
@@ -111,10 +149,9 @@ void bindSimulation(py::module_& m) {
         return resolvedEngine(o);
     });
     m.def("output_times", &outputTimes, py::arg("duration"), py::arg("output_step"));
-    m.def("simulate", &simulate, py::arg("model"), py::arg("controller"), py::arg("duration"), py::arg("output_step"),
-          py::arg("accuracy"), py::arg("engine"), py::arg("integrator"), py::arg("initial_q"), py::arg("initial_u"),
-          py::arg("initial_activation"), py::arg("max_steps") = 0, py::arg("outputs") = true,
-          py::arg("cancel") = nullptr);
+    m.def("simulate", &simulate, py::arg("models"), py::arg("controller"), py::arg("duration"), py::arg("output_step"),
+          py::arg("accuracy"), py::arg("engine"), py::arg("integrator"), py::arg("initial"), py::arg("head") = nullptr,
+          py::arg("max_steps") = 0, py::arg("outputs") = true, py::arg("cancel") = nullptr);
 }
 
 }  // namespace eyesim_py

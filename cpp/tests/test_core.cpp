@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "eyesim/eyesim.h"
 
@@ -230,23 +231,22 @@ void randomState(double* x) {
     for (int i = 0; i < kNumMuscles; ++i) x[kActivation + i] = uniform(0.02, 0.98);
 }
 
-void jacobianAgainstDifferences(EyeEngine& engine, const std::string& what) {
-    constexpr int n = kStateSize;
+void jacobianAgainstDifferences(EyeEngine& engine, const std::string& what, double tol = 1e-5) {
+    const int n = engine.size();
     double worst = 0, worstT = 0;
+    std::vector<double> x(n), J(n * n), ft(n), fp(n), fm(n), xp(n), xm(n);
     for (int trial = 0; trial < 40; ++trial) {
-        double x[n], J[n * n], ft[n], fp[n], fm[n];
-        randomState(x);
+        for (int e = 0; e < engine.eyes(); ++e) randomState(x.data() + kStateSize * e);
         const double t = uniform(0.0, 0.6);
-        engine.jacobian(t, x, J, ft);
+        engine.jacobian(t, x.data(), J.data(), ft.data());
         for (int j = 0; j < n; ++j) {
             const double h = 1e-6;
-            double xp[n], xm[n];
-            std::memcpy(xp, x, sizeof x);
-            std::memcpy(xm, x, sizeof x);
+            xp = x;
+            xm = x;
             xp[j] += h;
             xm[j] -= h;
-            engine.derivatives(t, xp, fp);
-            engine.derivatives(t, xm, fm);
+            engine.derivatives(t, xp.data(), fp.data());
+            engine.derivatives(t, xm.data(), fm.data());
             for (int i = 0; i < n; ++i) {
                 const double fd = (fp[i] - fm[i]) / (2 * h);
                 const double scale = 1 + std::abs(fd);
@@ -255,12 +255,14 @@ void jacobianAgainstDifferences(EyeEngine& engine, const std::string& what) {
                 worst = std::max(worst, std::min(std::abs(J[i * n + j] - fd) / scale, 1.0));
             }
         }
-        engine.derivatives(t + 1e-7, x, fp);
-        engine.derivatives(t - 1e-7, x, fm);
-        for (int i = 0; i < n; ++i) worstT = std::max(worstT, std::abs(ft[i] - (fp[i] - fm[i]) / 2e-7) / (1 + std::abs(ft[i])));
+        const double ht = 1e-5;  // f is large (fast random states): a longer step keeps round-off down
+        engine.derivatives(t + ht, x.data(), fp.data());
+        engine.derivatives(t - ht, x.data(), fm.data());
+        for (int i = 0; i < n; ++i)
+            worstT = std::max(worstT, std::abs(ft[i] - (fp[i] - fm[i]) / (2 * ht)) / (1 + std::abs(ft[i])));
     }
-    near(worst, 0, 1e-5, what + ": df/dx = central differences");
-    near(worstT, 0, 1e-5, what + ": df/dt = central differences");
+    near(worst, 0, tol, what + ": df/dx = central differences");
+    near(worstT, 0, tol, what + ": df/dt = central differences");
 }
 
 void dynamics() {
@@ -547,7 +549,7 @@ void simulation() {
     const SimulationResult b = simulate(upat(), ctrl, o);
     check(a.failure.empty() && b.failure.empty(), "dopri5 runs on both engines");
     double worst = 0;
-    for (std::size_t j = 0; j < a.q.size(); ++j) worst = std::max(worst, std::abs(a.q[j] - b.q[j]));
+    for (std::size_t j = 0; j < a.eyes[0].q.size(); ++j) worst = std::max(worst, std::abs(a.eyes[0].q[j] - b.eyes[0].q[j]));
     // the same steps on two formulations: equal up to round-off accumulated over the run
     near(worst, 0, 1e-10, "closed form = Simbody engine with dopri5");
     o.integrator = "rodas4";
@@ -555,16 +557,16 @@ void simulation() {
     o.engine = "closed_form";
     const SimulationResult d = simulate(upat(), ctrl, o);
     worst = 0;
-    for (std::size_t j = 0; j < c.q.size(); ++j) worst = std::max(worst, std::abs(c.q[j] - d.q[j]));
+    for (std::size_t j = 0; j < c.eyes[0].q.size(); ++j) worst = std::max(worst, std::abs(c.eyes[0].q[j] - d.eyes[0].q[j]));
     near(worst, 0, 1e-10, "closed form = Simbody engine with rodas4");
     worst = 0;
-    for (std::size_t j = 0; j < c.q.size(); ++j) worst = std::max(worst, std::abs(a.q[j] - d.q[j]));
+    for (std::size_t j = 0; j < c.eyes[0].q.size(); ++j) worst = std::max(worst, std::abs(a.eyes[0].q[j] - d.eyes[0].q[j]));
     near(worst, 0, 1e-7, "rodas4 = dopri5 at accuracy 1e-9");
     o.engine = "simbody";
     o.integrator = "rk-merson";
     const SimulationResult e = simulate(upat(), ctrl, o);
     worst = 0;
-    for (std::size_t j = 0; j < e.q.size(); ++j) worst = std::max(worst, std::abs(e.q[j] - d.q[j]));
+    for (std::size_t j = 0; j < e.eyes[0].q.size(); ++j) worst = std::max(worst, std::abs(e.eyes[0].q[j] - d.eyes[0].q[j]));
     near(worst, 0, 1e-6, "Simbody's rk-merson with dense output = rodas4");
     near(d.time[1], 1e-3, 1e-15, "first output at one output step");
 
@@ -623,12 +625,289 @@ void statics() {
     check(threw, "the closed form refuses a controller that reads the Simbody state");
 }
 
+// -- moving pulleys, a turning head, two eyes -----------------------------------
+
+// The paper's eye with moving rectus pulleys: LR's by OpenSim functions of
+// add_abd (a spline, a line, a polynomial), MR's by functions of sup_inf
+// (natural cubic splines), SR's and IR's following the gaze (active pulleys).
+Parameters movingPulleys() {
+    Parameters p = upat();
+    auto spline = [](Function::Kind kind, double at0, double slope) {
+        const std::vector<double> x = {-0.8, -0.35, 0.0, 0.3, 0.8};
+        std::vector<double> y;
+        for (double v : x) y.push_back(at0 + slope * v + 0.3 * slope * v * v);
+        return Function::table(kind, x, y);
+    };
+    PulleyMotion& lr = p.muscles[LR].pulley_motion;
+    const Vec3 P = p.muscles[LR].pulley;
+    lr.kind = PulleyMotion::Kind::Functions;
+    lr.coordinate = 0;
+    lr.location = {spline(Function::Kind::SimmSpline, P[0], 0.002), Function::linear(0.001, P[1]),
+                   Function::polynomial({0.0005, -0.003, P[2]})};
+    PulleyMotion& mr = p.muscles[MR].pulley_motion;
+    const Vec3 Q = p.muscles[MR].pulley;
+    mr.kind = PulleyMotion::Kind::Functions;
+    mr.coordinate = 1;
+    mr.location = {Function::constant(Q[0]), spline(Function::Kind::NaturalCubicSpline, Q[1], 0.004),
+                   spline(Function::Kind::NaturalCubicSpline, Q[2], -0.001)};
+    for (int i : {SR, IR}) {
+        p.muscles[i].pulley_motion.kind = PulleyMotion::Kind::Follows;
+        p.muscles[i].pulley_motion.gain = 0.5;
+    }
+    return p;
+}
+
+void movingPulleysGroup() {
+    const EyeModel m(movingPulleys());
+    // moment arms = -dL/dq, the pulleys' motion included
+    double worst = 0;
+    EyeData d, dp, dm;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Vec3 q = randomVec(0.6);
+        evaluateKinematics(m, q, Vec3(0), 1, d);
+        for (int k = 0; k < 3; ++k) {
+            const double h = 1e-6;
+            Vec3 qp = q, qm = q;
+            qp[k] += h;
+            qm[k] -= h;
+            evaluateKinematics(m, qp, Vec3(0), 1, dp);
+            evaluateKinematics(m, qm, Vec3(0), 1, dm);
+            for (int i = 0; i < kNumMuscles; ++i)
+                worst = std::max(worst, std::abs(d.muscle[i].moment_arm[k] +
+                                                 (dp.muscle[i].path.length - dm.muscle[i].path.length) / (2 * h)));
+        }
+    }
+    near(worst, 0, 1e-9, "moving pulleys: moment arm = -dL/dq (m)");
+    // the pulley follows its functions, clamped to the coordinate's range
+    evaluateKinematics(m, Vec3(0.3, 0, 0), Vec3(0), 1, d);
+    near(d.muscle[LR].pulley.point[1], movingPulleys().muscles[LR].pulley[1] + 0.0003, 1e-15, "pulley y = f(add_abd)");
+    evaluateKinematics(m, Vec3(1.0, 0, 0), Vec3(0), 1, d);
+    evaluateKinematics(m, Vec3(0.9, 0, 0), Vec3(0), 1, dp);
+    near((d.muscle[LR].pulley.point - dp.muscle[LR].pulley.point).norm(), 0, 0, "beyond its range the pulley stands still");
+    near(d.muscle[LR].moment_arm[0], -SimTK::dot(SimTK::cross(d.globe.J.col(0), d.muscle[LR].insertion), d.muscle[LR].path.dL_dr),
+         1e-15, "and adds nothing to the moment arm there");
+    // a fixed pulley's motion of gain 0 is no motion
+    Parameters zero = upat();
+    zero.muscles[SR].pulley_motion.kind = PulleyMotion::Kind::Follows;
+    const EyeModel still(upat()), follows0(zero);
+    evaluateKinematics(still, Vec3(0.2, 0.3, 0.1), Vec3(0), 1, d);
+    evaluateKinematics(follows0, Vec3(0.2, 0.3, 0.1), Vec3(0), 1, dp);
+    near(d.muscle[SR].path.length, dp.muscle[SR].path.length, 0, "gain 0 = fixed pulley");
+    // the exact Jacobian with moving pulleys, open and closed loop
+    auto model = std::make_shared<const EyeModel>(movingPulleys());
+    auto fixation = std::make_shared<FixationController>(-0.2, 0.1, 10.0, 0.3);
+    ClosedFormEngine cf(model, fixation);
+    jacobianAgainstDifferences(cf, "closed form, moving pulleys");
+    // Simbody's mechanics on the element's forces (spatial forces and the
+    // moving pulleys' mobility forces) give the closed form's derivatives
+    SimbodyEngine sb(model, fixation);
+    worst = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+        double x[kStateSize], a[kStateSize], b[kStateSize];
+        randomState(x);
+        const double t = uniform(0, 0.6);
+        sb.derivatives(t, x, a);
+        cf.derivatives(t, x, b);
+        for (int i = 0; i < kStateSize; ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / (1 + std::abs(b[i])));
+    }
+    near(worst, 0, 1e-11, "moving pulleys: Simbody engine = closed form");
+    // OpenSim's rule: forces without the origin-to-pulley share, exact speeds;
+    // its Jacobian and its Simbody forces follow it
+    Parameters os = movingPulleys();
+    os.moving_point_rule = MovingPointRule::OpenSim;
+    auto osModel = std::make_shared<const EyeModel>(os);
+    ClosedFormEngine cfOs(osModel, fixation);
+    jacobianAgainstDifferences(cfOs, "closed form, moving pulleys, OpenSim's rule");
+    SimbodyEngine sbOs(osModel, fixation);
+    worst = 0;
+    double differs = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+        double x[kStateSize], a[kStateSize], b[kStateSize], c[kStateSize];
+        randomState(x);
+        sbOs.derivatives(0.2, x, a);
+        cfOs.derivatives(0.2, x, b);
+        cf.derivatives(0.2, x, c);
+        for (int i = 0; i < kStateSize; ++i) {
+            worst = std::max(worst, std::abs(a[i] - b[i]) / (1 + std::abs(b[i])));
+            differs = std::max(differs, std::abs(b[i] - c[i]) / (1 + std::abs(c[i])));
+        }
+    }
+    near(worst, 0, 1e-11, "OpenSim's rule: Simbody engine = closed form");
+    check(differs > 1e-3, "OpenSim's rule changes the dynamics");
+    SimTK::MultibodySystem system;
+    SimTK::SimbodyMatterSubsystem matter(system);
+    SimTK::GeneralForceSubsystem forces(system);
+    SimbodyEye eye(matter, forces, matter.Ground(), SimTK::Transform(), movingPulleys());
+    SimTK::State s = system.realizeTopology();
+    eye.setCoordinates(s, Vec3(0.2, -0.3, 0.1));
+    for (int i = 0; i < kNumMuscles; ++i) eye.setActivation(s, i, 0.1 * (i + 1));
+    system.realize(s, SimTK::Stage::Dynamics);
+    for (int i = 0; i < kNumMuscles; ++i)
+        for (int k = 0; k < 3; ++k)
+            near(eye.muscleGeneralizedForce(s, i)[k], eye.force(s, i) * eye.momentArm(s, i, k), 1e-14,
+                 "moving pulleys: the element's forces give T r");
+}
+
+void head() {
+    // the head's angular velocity and its derivatives from the angles, against differences
+    const SinusoidalHeadMotion motion(Vec3(0.3, -0.2, 0.15), Vec3(1.0, 0.7, 1.3), Vec3(0.1, 0.5, -0.4));
+    double worst = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+        const double t = uniform(0, 2), h = 1e-6;
+        const HeadState s = motion.state(t), sp = motion.state(t + h), sm = motion.state(t - h);
+        for (int k = 0; k < 3; ++k) {
+            worst = std::max(worst, std::abs(s.angular_acceleration[k] - (sp.angular_velocity[k] - sm.angular_velocity[k]) / (2 * h)));
+            worst = std::max(worst, std::abs(s.angular_jerk[k] - (sp.angular_acceleration[k] - sm.angular_acceleration[k]) / (2 * h)));
+        }
+        // and the velocity itself: R^T dR/dt
+        const Mat33 R = globeRotation(rightEyeAxes(), motion.angles(t).q).asMat33();
+        const Mat33 dR = (globeRotation(rightEyeAxes(), motion.angles(t + h).q).asMat33() -
+                          globeRotation(rightEyeAxes(), motion.angles(t - h).q).asMat33()) / (2 * h);
+        const Mat33 W = ~R * dR;
+        worst = std::max(worst, std::abs(W(2, 1) - s.angular_velocity[0]));
+        worst = std::max(worst, std::abs(W(0, 2) - s.angular_velocity[1]));
+        worst = std::max(worst, std::abs(W(1, 0) - s.angular_velocity[2]));
+    }
+    near(worst, 0, 1e-7, "head: angular velocity, acceleration and jerk = differences");
+    // a head turning on all three axes: the exact Jacobian (the frame terms
+    // and their time derivative included), and the closed form's frame terms
+    // against Simbody's mechanics of the eye under a head body
+    auto headMotion = std::make_shared<SinusoidalHeadMotion>(motion);
+    auto fixation = std::make_shared<FixationController>(-0.2, 0.1, 10.0, 0.3);
+    std::vector<EyeModelPtr> eyes{upatModel()};
+    ClosedFormEngine cf(eyes, std::make_shared<OneEye>(fixation), headMotion);
+    jacobianAgainstDifferences(cf, "closed form, turning head");
+    SimbodyEngine sb(eyes, std::make_shared<OneEye>(fixation), headMotion);
+    worst = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+        double x[kStateSize], a[kStateSize], b[kStateSize];
+        randomState(x);
+        const double t = uniform(0, 2);
+        sb.derivatives(t, x, a);
+        cf.derivatives(t, x, b);
+        for (int i = 0; i < kStateSize; ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / (1 + std::abs(b[i])));
+    }
+    near(worst, 0, 1e-10, "turning head: Simbody engine (a head body) = closed form (frame terms)");
+    // a still head is no head
+    ClosedFormEngine plain(upatModel(), fixation);
+    auto stillMotion = std::make_shared<SinusoidalHeadMotion>(Vec3(0), Vec3(1, 1, 1), Vec3(0));
+    ClosedFormEngine still(eyes, std::make_shared<OneEye>(fixation), stillMotion);
+    double x[kStateSize], a[kStateSize], b[kStateSize];
+    randomState(x);
+    plain.derivatives(0.3, x, a);
+    still.derivatives(0.3, x, b);
+    worst = 0;
+    for (int i = 0; i < kStateSize; ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+    near(worst, 0, 0, "a still head changes nothing");
+    // the VOR's analytic partials (time through the head) against differences
+    Vor vor{0.9, 0.01};
+    auto vorCtrl = std::make_shared<FixationController>(-0.2, 0.1, 10.0, 0.3, PDGains(), vor);
+    ControlInput in;
+    in.time = 0.41;
+    in.q = Vec3(-0.05, 0.02, 0.01);
+    in.u = Vec3(1.0, -0.5, 0.2);
+    in.head = headMotion.get();
+    ExcitationPartials exact, fd;
+    vorCtrl->computeExcitationPartials(in, exact);
+    vorCtrl->Controller::computeExcitationPartials(in, fd);
+    for (int i = 0; i < kNumMuscles; ++i) near(exact.dt[i], fd.dt[i], 1e-5 * (1 + std::abs(fd.dt[i])), "VOR partial in t");
+    // integrated head angles reproduce a known motion from its angular velocity
+    std::vector<double> t, w;
+    for (int j = 0; j <= 200; ++j) {
+        t.push_back(0.01 * j);
+        const HeadState s = motion.state(0.01 * j);
+        for (int k = 0; k < 3; ++k) w.push_back(s.angular_velocity[k]);
+    }
+    const std::vector<double> angles = integrateHeadAngles(t, w, motion.angles(0).q);
+    worst = 0;
+    for (int j = 0; j <= 200; ++j)
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(angles[3 * j + k] - motion.angles(t[j]).q[k]));
+    near(worst, 0, 1e-6, "head angles integrated from the angular velocity (rad)");
+}
+
+void binocular() {
+    const Parameters right = upat(), left = mirrored(right);
+    // mirror twice = the original; a mirrored eye's kinematics at q = the original's at q
+    const Parameters twice = mirrored(left);
+    for (int i = 0; i < kNumMuscles; ++i) {
+        near((twice.muscles[i].insertion - right.muscles[i].insertion).norm(), 0, 0, "mirrored twice = the original");
+        near((twice.muscles[i].pulley - right.muscles[i].pulley).norm(), 0, 0, "mirrored twice = the original");
+    }
+    const EyeModel r(right), l(left);
+    EyeData dr, dl;
+    double worst = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+        const Vec3 q = randomVec(0.6);
+        evaluateKinematics(r, q, Vec3(0.1, 0.2, 0.3), 1, dr);
+        evaluateKinematics(l, q, Vec3(0.1, 0.2, 0.3), 1, dl);
+        for (int i = 0; i < kNumMuscles; ++i) {
+            worst = std::max(worst, std::abs(dr.muscle[i].path.length - dl.muscle[i].path.length));
+            worst = std::max(worst, (dr.muscle[i].moment_arm - dl.muscle[i].moment_arm).norm());
+        }
+        // R_left = M R_right M
+        const Mat33 M(1, 0, 0, 0, 1, 0, 0, 0, -1);
+        worst = std::max(worst, (dl.globe.R - M * dr.globe.R * M).norm());
+    }
+    near(worst, 0, 1e-12, "left eye = mirrored right eye at the same anatomical q");
+    // a left eye's +add_abd turns its gaze toward the nose (+z), +inc_exc its top temporally (-z)
+    check(gazeDirection(l.axes(), Vec3(0.2, 0, 0))[2] > 0, "left eye: +add_abd adducts");
+    check((globeRotation(l.axes(), Vec3(0, 0, 0.2)) * Vec3(0, 1, 0))[2] < 0, "left eye: +inc_exc excyclotorts");
+    // the gaze that looks along a direction
+    const SimTK::Vec2 ab = gazeAngles(l.axes(), Vec3(0.25, 0.05, 0.031));
+    const Vec3 g = gazeDirection(l.axes(), Vec3(ab[0], ab[1], 0));
+    near((g - Vec3(0.25, 0.05, 0.031) / Vec3(0.25, 0.05, 0.031).norm()).norm(), 0, 1e-12, "gaze angles look along d");
+    // two eyes under Hering's law with unequal version and vergence gains
+    // (cross-eye partials): the exact Jacobian of the 24-state system
+    BinocularGeometry geometry;
+    geometry.axes = {r.axes(), l.axes()};
+    BinocularFixation::Options o;
+    o.vergence.kp_horizontal = 20;
+    o.vergence.kd_horizontal = 0.8;
+    o.vergence.kp_vertical = 30;
+    o.vor = Vor{1.0, 0.005};
+    auto ctrl = std::make_shared<BinocularFixation>(
+        std::vector<BinocularFixation::Target>{{0.2, Vec3(0.3, 0.02, 0.05)}, {0.45, Vec3(1.0, -0.1, -0.2)}}, geometry, o);
+    std::vector<EyeModelPtr> eyes{std::make_shared<const EyeModel>(right), std::make_shared<const EyeModel>(left)};
+    ClosedFormEngine two(eyes, ctrl, std::make_shared<SinusoidalHeadMotion>(Vec3(0.2, 0.1, 0.05), Vec3(1, 1, 1), Vec3(0)));
+    jacobianAgainstDifferences(two, "two eyes, Hering's law, turning head");
+    // the controller's analytic partials against its differences
+    PlantInput in;
+    in.eyes = 2;
+    for (int i = 0; i < 2; ++i) {
+        in.eye[i].time = 0.3;
+        in.eye[i].q = randomVec(0.3);
+        in.eye[i].u = randomVec(2);
+        in.eye[i].axes = &eyes[i]->axes();
+    }
+    PlantPartials exact, fd;
+    ctrl->computeExcitationPartials(in, exact);
+    ctrl->PlantController::computeExcitationPartials(in, fd);
+    worst = 0;
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j)
+            for (int m = 0; m < kNumMuscles; ++m) {
+                worst = std::max(worst, std::abs(exact[i][j].dt[m] - fd[i][j].dt[m]) / (1 + std::abs(fd[i][j].dt[m])));
+                for (int k = 0; k < 3; ++k)
+                    worst = std::max({worst, std::abs(exact[i][j].dq(m, k) - fd[i][j].dq(m, k)),
+                                      std::abs(exact[i][j].du(m, k) - fd[i][j].du(m, k))});
+            }
+    near(worst, 0, 1e-5, "binocular fixation partials = differences");
+    // the planned version and vergence at the end are the geometry's
+    SimTK::Vec4 x, xd, xdd;
+    ctrl->plan(5.0, x, xd, xdd);
+    const SimTK::Vec2 aR = gazeAngles(r.axes(), Vec3(1.0, -0.1, -0.2) - geometry.centre[0]);
+    const SimTK::Vec2 aL = gazeAngles(l.axes(), Vec3(1.0, -0.1, -0.2) - geometry.centre[1]);
+    const SimTK::Vec4 want = versionVergence(Vec3(aR[0], aR[1], 0), Vec3(aL[0], aL[1], 0));
+    near((x - want).norm(), 0, 1e-12, "the plan ends at the target's version and vergence");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::map<std::string, std::function<void()>> groups = {
         {"curves", curves}, {"paths", paths}, {"muscles", muscles}, {"dynamics", dynamics},
-        {"embedding", embedding}, {"integrators", integrators}, {"simulation", simulation}, {"statics", statics}};
+        {"embedding", embedding}, {"integrators", integrators}, {"simulation", simulation}, {"statics", statics},
+        {"moving_pulleys", movingPulleysGroup}, {"head", head}, {"binocular", binocular}};
     for (const auto& [name, fn] : groups)
         if (argc < 2 || name == argv[1]) fn();
     std::printf("%d passed, %d failed\n", checks - failures, failures);

@@ -2,33 +2,40 @@
 tissue) of Filip, Stanev & Moustakas (2018), simulated on Simbody.
 
 SI units and radians everywhere; degrees only in parameters named ``*_deg``.
-Coordinates: add_abd (+ adduction), sup_inf (+ elevation), inc_exc
-(+ excyclotorsion for this right eye). Muscles: LR, MR, SR, IR, SO, IO.
+Coordinates, for either eye: add_abd (+ adduction), sup_inf (+ elevation),
+inc_exc (+ excyclotorsion). Muscles: LR, MR, SR, IR, SO, IO.
 """
 
 from importlib import metadata as _metadata
 
 from . import _core
 from .batch import simulate_many
+from .binocular import Binocular, BinocularResult
 from .controllers import (
+    VOR,
+    BinocularFixation,
     CallbackController,
     ConstantExcitation,
     Controller,
     FixationController,
     GazePlan,
+    Independent,
     PrescribedExcitation,
 )
+from .head import HeadMotion
 from .model import (
     COORDINATE_NAMES,
     MUSCLE_NAMES,
     ActiveForceLength,
     Curve,
     ForceVelocity,
+    Function,
     Globe,
     Model,
     Muscle,
     MuscleCurves,
     PassiveForceLength,
+    PulleyMotion,
     Tissue,
 )
 from .errors import BatchError, ModelError, SimulationError
@@ -57,6 +64,7 @@ def get_cmake_dir() -> str:
     return str(d)
 
 __all__ = [
+    "Binocular", "BinocularResult", "BinocularFixation", "Independent", "VOR", "HeadMotion", "Function", "PulleyMotion",
     "get_cmake_dir", "BatchError", "simulate_many", "CallbackController", "Fixation", "ModelError", "load_osim", "GazePlan", "PrescribedExcitation", "static_fixation",
     "COORDINATE_NAMES", "MUSCLE_NAMES", "ActiveForceLength", "ConstantExcitation", "Controller",
     "Curve", "FixationController", "ForceVelocity", "Globe", "Model", "Muscle", "MuscleCurves",

@@ -11,7 +11,8 @@ from concurrent.futures import Executor, Future, ThreadPoolExecutor, as_complete
 from typing import Any, Sequence
 
 from . import _core
-from .controllers import as_controller
+from .binocular import Binocular
+from .controllers import BinocularFixation, Independent, as_controller
 from .errors import BatchError
 from .model import Model
 from .results import Result
@@ -40,13 +41,13 @@ def simulate_many(
     ``executor`` to use another pool instead. A failed run does not lose the
     others: after all finish, a :class:`BatchError` reports each failure with
     its index and inputs and carries the finished results."""
-    ctrls = [as_controller(c) for c in controllers]
-    if isinstance(model, Model):
+    ctrls = [c if isinstance(c, (BinocularFixation, Independent)) else as_controller(c) for c in controllers]
+    if isinstance(model, (Model, Binocular)):
         models = [model] * len(ctrls)
     else:
         models = list(model)
-        if not all(isinstance(m, Model) for m in models):
-            raise TypeError("model must be an eyesim.Model or a sequence of them")
+        if not all(isinstance(m, (Model, Binocular)) for m in models):
+            raise TypeError("model must be an eyesim.Model or eyesim.Binocular, or a sequence of them")
         if len(models) != len(ctrls):
             raise ValueError(f"got {len(models)} models for {len(ctrls)} controllers; give one model or one per controller")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
@@ -57,7 +58,7 @@ def simulate_many(
         return []
     # bad options are the caller's error, once, not a failure of every run
     for m in {id(m): m for m in models}.values():
-        check_options(m, duration_s, **simulate_options)
+        check_options(m, duration_s, **{k: v for k, v in simulate_options.items() if k != "head"})
     own = executor is None
     pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
     # our own threads stop mid-run when the batch is interrupted; an external

@@ -1,4 +1,4 @@
-"""Command line: ``eyesim saccade | plan | fixation | kinematics | figures | convert | table``."""
+"""Command line: ``eyesim saccade | binocular | plan | fixation | kinematics | figures | convert | table``."""
 
 from __future__ import annotations
 
@@ -39,6 +39,39 @@ def cmd_saccade(args: argparse.Namespace) -> int:
     print("final gaze (deg): " + ", ".join(f"{v:.3f}" for v in np.degrees(r.q[-1])))
     print(f"peak horizontal velocity: {peak:.1f} deg/s; integrator steps: {r.stats['steps']}")
     print(f"wrote {out / 'saccade.csv'} and {png}")
+    return 0
+
+
+def cmd_binocular(args: argparse.Namespace) -> int:
+    from .binocular import Binocular
+    from .controllers import VOR, BinocularFixation
+    from .head import HeadMotion
+    from .plotting import plot_binocular
+
+    right = _model(args)
+    if args.active_pulleys is not None:
+        right = right.with_active_pulleys(args.active_pulleys)
+    b = Binocular(right, right.mirrored(), args.interocular_distance_m)
+    targets = [(t[0], (t[1], t[2], t[3])) for t in (args.target or [(0.2, 0.25, 0.0, 0.0), (0.8, 1.0, 0.0, 0.27)])]
+    head = None
+    if args.head_yaw_deg:
+        head = HeadMotion.sinusoid(yaw_deg=args.head_yaw_deg, frequency_hz=args.head_frequency_hz)
+    c = BinocularFixation(targets=targets, version_velocity_deg_s=args.version_velocity_deg_s,
+                          vergence_velocity_deg_s=args.vergence_velocity_deg_s,
+                          vor=VOR(gain=args.vor_gain) if args.vor_gain else None)
+    duration = args.duration_s if args.duration_s is not None else targets[-1][0] + 1.0
+    r = simulate(b, c, duration_s=duration, head=head)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    r.save(out / "binocular.csv")
+    r.save(out / "binocular_states.sto")
+    png = out / "binocular.png"
+    where = "; ".join(f"{t:g} s: ({x:g}, {y:g}, {z:g}) m" for t, (x, y, z) in targets)
+    plot_binocular(r, png, title=f"binocular fixation ({where})" + (f", head yaw +-{args.head_yaw_deg:g} deg" if head else ""))
+    print("final gaze (deg): right " + ", ".join(f"{v:.3f}" for v in np.degrees(r.right.q[-1])) +
+          "; left " + ", ".join(f"{v:.3f}" for v in np.degrees(r.left.q[-1])))
+    print(f"final vergence: {np.degrees(r.vergence[-1]):.3f} deg; integrator steps: {r.stats['steps']}")
+    print(f"wrote {out / 'binocular.csv'}, {out / 'binocular_states.sto'} and {png}")
     return 0
 
 
@@ -189,6 +222,24 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--damping", type=float, default=None, help="tissue kd (N m s/rad)")
     s.add_argument("--out", default="out/saccade")
     s.set_defaults(func=cmd_saccade)
+
+    b = sub.add_parser("binocular", help="two eyes fixating points in the head frame (Hering's law); CSV, .sto, PNG")
+    b.add_argument("--target", nargs=4, type=float, action="append", metavar=("ONSET_S", "X_M", "Y_M", "Z_M"),
+                   help="a fixation target from ONSET_S (head frame: x ahead, y up, z right; repeatable); "
+                        "default: 0.25 m ahead at 0.2 s, then (1, 0, 0.27) m, 15 deg right, at 0.8 s")
+    b.add_argument("--duration-s", type=float, default=None, help="default: the last onset + 1 s")
+    b.add_argument("--interocular-distance-m", type=float, default=0.062)
+    b.add_argument("--version-velocity-deg-s", type=float, default=600.0)
+    b.add_argument("--vergence-velocity-deg-s", type=float, default=30.0)
+    b.add_argument("--active-pulleys", type=float, default=None, metavar="GAIN",
+                   help="rectus pulleys that turn by GAIN times the gaze (0.5: the active-pulley hypothesis)")
+    b.add_argument("--head-yaw-deg", type=float, default=0.0, help="amplitude of a sinusoidal head yaw")
+    b.add_argument("--head-frequency-hz", type=float, default=1.0)
+    b.add_argument("--vor-gain", type=float, default=0.0, help="vestibulo-ocular reflex gain (1: full)")
+    b.add_argument("--cubic-stiffness", type=float, default=None)
+    b.add_argument("--damping", type=float, default=None)
+    b.add_argument("--out", default="out/binocular")
+    b.set_defaults(func=cmd_binocular)
 
     k = sub.add_parser("kinematics", help="path lengths and moment arms over a gaze grid (CSV)")
     k.add_argument("--range-deg", type=float, default=30.0)

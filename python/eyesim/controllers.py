@@ -44,6 +44,36 @@ class ConstantExcitation(Controller):
 
 
 @dataclass(frozen=True)
+class VOR:
+    """The vestibulo-ocular reflex, added to a fixation controller's desired
+    gaze: the eye counter-turns in the head by ``gain`` times the head's
+    rotation as sensed ``latency_s`` ago. Each head angle (yaw, pitch, roll
+    of :class:`eyesim.HeadMotion`) maps onto the eye coordinate whose axis
+    lies along it (yaw onto add_abd with the sign that turns either eye
+    against the head, pitch onto sup_inf, roll onto inc_exc): the small-angle
+    form of an eye-in-head rotation opposite the head's. It reads the head of
+    ``simulate(..., head=...)``; without one it adds nothing."""
+
+    gain: float = 1.0
+    latency_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        finite_number(self.gain, "VOR gain", low=0)
+        finite_number(self.latency_s, "VOR latency_s", low=0)
+
+    def _core(self) -> Any:
+        return _core.Vor(float(self.gain), float(self.latency_s))
+
+
+def _vor(v: Any) -> Any:
+    if v is None:
+        return _core.Vor(0.0, 0.0)
+    if not isinstance(v, VOR):
+        raise TypeError(f"vor must be an eyesim.VOR or None, not {type(v).__name__}")
+    return v._core()
+
+
+@dataclass(frozen=True)
 class FixationController(Controller):
     """The released model's fixation controller: a sigmoid saccade
     theta_d(t) = a/2 (tanh(b (t - onset)) + 1), b = 2 velocity / |a|, to the
@@ -62,6 +92,7 @@ class FixationController(Controller):
     kd_vertical: float = 1.5
     kp_torsion: float = 100.0
     kd_torsion: float = 0.5
+    vor: VOR | None = None
 
     def __post_init__(self) -> None:
         finite_number(self.horizontal_deg, "horizontal_deg", low=-90, high=90, low_open=True, high_open=True)
@@ -75,6 +106,7 @@ class FixationController(Controller):
             math.radians(self.velocity_deg_s),
             float(self.onset_s),
             g,
+            _vor(self.vor),
         )
         object.__setattr__(self, "_core_controller", c)
 
@@ -95,6 +127,7 @@ class GazePlan(Controller):
     kd_vertical: float = 1.5
     kp_torsion: float = 100.0
     kd_torsion: float = 0.5
+    vor: VOR | None = None
 
     def __post_init__(self) -> None:
         rows = []
@@ -118,7 +151,7 @@ class GazePlan(Controller):
         object.__setattr__(self, "fixations", tuple(rows))
         finite_number(self.velocity_deg_s, "velocity_deg_s", low=0, low_open=True)
         c = _core.GazePlan([(t, math.radians(h), math.radians(v)) for t, h, v in rows],
-                           math.radians(self.velocity_deg_s), _gains(self))
+                           math.radians(self.velocity_deg_s), _gains(self), _vor(self.vor))
         object.__setattr__(self, "_core_controller", c)
 
 
@@ -166,11 +199,129 @@ class CallbackController(Controller):
         self._core_controller = _core.CallbackController(fn)
 
 
-def _gains(c: Any) -> Any:
+def _gains(c: Any, prefix: str = "") -> Any:
     g = _core.PDGains()
     for name in ("kp_horizontal", "kd_horizontal", "kp_vertical", "kd_vertical", "kp_torsion", "kd_torsion"):
-        setattr(g, name, finite_number(getattr(c, name), name, low=0))
+        attr = prefix + name
+        if hasattr(c, attr):
+            setattr(g, name, finite_number(getattr(c, attr), attr, low=0))
     return g
+
+
+@dataclass(frozen=True)
+class Independent:
+    """Two eyes, each driven by its own controller (``right``, ``left``),
+    for a :class:`eyesim.Binocular` model."""
+
+    right: Controller
+    left: Controller
+
+    def __post_init__(self) -> None:
+        for side in ("right", "left"):
+            c = getattr(self, side)
+            if not isinstance(c, Controller):
+                object.__setattr__(self, side, as_controller(c))
+
+    def _core_for(self, binocular: Any) -> Any:
+        return [self.right._core_controller, self.left._core_controller]
+
+
+Target = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class BinocularFixation:
+    """Both eyes fixate a point in the head frame (m: x anterior, y superior,
+    z toward the right, origin midway between the eye centres): ``target_m``
+    from ``onset_s``, or a sequence ``targets = ((onset_s, (x, y, z)), ...)``
+    as :class:`GazePlan`. The eyes start at primary position (looking at
+    infinity).
+
+    Each eye's desired gaze is the line from its centre to the target
+    (torsion 0). By Hering's law of equal innervation the two eyes receive
+    one conjugate command and one vergence command: horizontal version
+    (add_abd_left - add_abd_right) / 2 (+ to the right), horizontal vergence
+    add_abd_right + add_abd_left (+ converging), vertical version
+    (sup_inf_right + sup_inf_left) / 2, vertical vergence sup_inf_right -
+    sup_inf_left. Each command's desired value steps to the next target as
+    a sigmoid (peak velocity ``version_velocity_deg_s`` for the conjugate
+    part, the slower ``vergence_velocity_deg_s`` for vergence: vergence
+    movements are an order of magnitude slower than saccades, Collewijn,
+    Erkelens & Steinman 1995), and a PD law on each command's error (the
+    version gains ``kp_horizontal``... as :class:`FixationController`, the
+    vergence gains ``kp_vergence_horizontal``...) drives both eyes, the
+    version drive alike to yoked muscles and the vergence drive in opposite
+    halves; each eye's torsion is held at 0 by the torsion gains. With equal
+    version and vergence gains this equals a PD law on each eye's own
+    error. Like :class:`FixationController` it leaves a steady error where
+    the plant's passive forces pull against the PD law."""
+
+    target_m: Target | None = None
+    onset_s: float = 0.5
+    targets: tuple[tuple[float, Target], ...] | None = None
+    version_velocity_deg_s: float = 600.0
+    vergence_velocity_deg_s: float = 30.0
+    kp_horizontal: float = 50.0
+    kd_horizontal: float = 1.5
+    kp_vertical: float = 50.0
+    kd_vertical: float = 1.5
+    kp_torsion: float = 100.0
+    kd_torsion: float = 0.5
+    kp_vergence_horizontal: float = 50.0
+    kd_vergence_horizontal: float = 1.5
+    kp_vergence_vertical: float = 50.0
+    kd_vergence_vertical: float = 1.5
+    vor: VOR | None = None
+
+    def __post_init__(self) -> None:
+        if (self.target_m is None) == (self.targets is None):
+            raise ValueError("BinocularFixation needs either target_m (with onset_s) or targets, not both")
+        if self.targets is None:
+            rows = [(self.onset_s, self.target_m)]
+        else:
+            try:
+                rows = list(self.targets)
+            except TypeError as exc:
+                raise TypeError("targets must be a sequence of (onset_s, (x, y, z))") from exc
+            if not rows:
+                raise ValueError("targets must hold at least one (onset_s, (x, y, z))")
+        checked = []
+        last = -math.inf
+        for j, row in enumerate(rows):
+            if not isinstance(row, Sequence) or len(row) != 2:
+                raise ValueError(f"targets[{j}] must be (onset_s, (x, y, z)), got {row!r}")
+            t = finite_number(row[0], f"targets[{j}].onset_s")
+            p = np.asarray(row[1], dtype=float) if not isinstance(row[1], str) else np.zeros(0)
+            if p.shape != (3,) or not np.all(np.isfinite(p)):
+                raise ValueError(f"targets[{j}] point must be 3 finite numbers (m), got {row[1]!r}")
+            if t <= last:
+                raise ValueError(f"targets onsets must increase strictly; targets[{j}].onset_s = {t} <= {last}")
+            last = t
+            checked.append((t, (float(p[0]), float(p[1]), float(p[2]))))
+        object.__setattr__(self, "targets", tuple(checked))
+        object.__setattr__(self, "target_m", None)
+        finite_number(self.version_velocity_deg_s, "version_velocity_deg_s", low=0, low_open=True)
+        finite_number(self.vergence_velocity_deg_s, "vergence_velocity_deg_s", low=0, low_open=True)
+        _gains(self)
+        for name in ("kp_vergence_horizontal", "kd_vergence_horizontal", "kp_vergence_vertical", "kd_vergence_vertical"):
+            finite_number(getattr(self, name), name, low=0)
+        _vor(self.vor)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), tuple(getattr(self, f.name) for f in dataclasses.fields(self)))
+
+    def _core_for(self, binocular: Any) -> Any:
+        """The C++ controller for this binocular model's geometry."""
+        vg = _core.PDGains()
+        vg.kp_horizontal, vg.kd_horizontal = self.kp_vergence_horizontal, self.kd_vergence_horizontal
+        vg.kp_vertical, vg.kd_vertical = self.kp_vergence_vertical, self.kd_vergence_vertical
+        try:
+            return _core.BinocularFixation(
+                list(self.targets or ()), list(binocular.centres), [binocular.right.joint_axes, binocular.left.joint_axes],
+                _gains(self), vg, math.radians(self.version_velocity_deg_s), math.radians(self.vergence_velocity_deg_s),
+                _vor(self.vor))
+        except ValueError as exc:
+            raise ValueError(f"BinocularFixation: {exc}") from None
 
 
 def as_controller(c: Any) -> Controller:

@@ -1,7 +1,8 @@
 """The eye plant's parameters as immutable data, and its kinematics.
 
 Everything is SI and radians. Points are in the head frame of the eye:
-x anterior, y superior, z lateral (right eye), origin at the globe centre.
+x anterior, y superior, z toward the right (lateral for a right eye, medial
+for a left one), origin at the globe centre.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ MUSCLE_NAMES: tuple[str, ...] = ("LR", "MR", "SR", "IR", "SO", "IO")
 COORDINATE_NAMES: tuple[str, ...] = ("add_abd", "sup_inf", "inc_exc")
 WRAP_SPHERES: tuple[str, ...] = ("recti", "obliques")
 WrapArc = Literal["geodesic", "opensim_chords"]
+MovingPointRule = Literal["exact", "opensim"]
 
 Vec3 = tuple[float, float, float]
 
@@ -66,10 +68,130 @@ class ForceVelocity:
     eccentric_curviness: float = _FV["eccentric_curviness"]
 
 
+FUNCTION_TYPES = ("Constant", "LinearFunction", "PolynomialFunction", "SimmSpline", "NaturalCubicSpline",
+                  "PiecewiseLinearFunction")
+
+
+@dataclass(frozen=True)
+class Function:
+    """A function of one variable as OpenSim defines it, evaluated exactly as
+    OpenSim 4.6 does: ``type`` is OpenSim's XML tag; ``Constant`` uses
+    ``value``, ``LinearFunction`` ``coefficients = (slope, intercept)``,
+    ``PolynomialFunction`` ``coefficients`` (highest power first), the
+    splines and ``PiecewiseLinearFunction`` the knots ``x``, ``y``
+    (extrapolated linearly beyond the ends)."""
+
+    type: str
+    value: float = 0.0
+    coefficients: tuple[float, ...] = ()
+    x: tuple[float, ...] = ()
+    y: tuple[float, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.type not in FUNCTION_TYPES:
+            raise ValueError(f"Function.type must be one of {', '.join(FUNCTION_TYPES)}, not {self.type!r}")
+        for name in ("coefficients", "x", "y"):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        object.__setattr__(self, "value", float(self.value))
+        _core.function_values(self._plain(), np.zeros(1))  # validates (ValueError naming the problem)
+
+    @classmethod
+    def constant(cls, value: float) -> "Function":
+        return cls("Constant", value=value)
+
+    @classmethod
+    def linear(cls, slope: float, intercept: float) -> "Function":
+        return cls("LinearFunction", coefficients=(slope, intercept))
+
+    def _plain(self) -> dict[str, Any]:
+        if self.type == "Constant":
+            return {"type": self.type, "value": self.value}
+        if self.type in ("LinearFunction", "PolynomialFunction"):
+            return {"type": self.type, "coefficients": list(self.coefficients)}
+        return {"type": self.type, "x": list(self.x), "y": list(self.y)}
+
+    def __call__(self, v: Any, derivative: int = 0) -> np.ndarray:
+        """The value (or first or second derivative) at v (any shape)."""
+        if derivative not in (0, 1, 2):
+            raise ValueError(f"derivative must be 0, 1 or 2, not {derivative!r}")
+        arr = np.asarray(v, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("Function: v must be finite")
+        return _core.function_values(self._plain(), arr.ravel(), derivative).reshape(arr.shape)
+
+
+PULLEY_MOTIONS = ("fixed", "functions", "follows")
+
+
+@dataclass(frozen=True)
+class PulleyMotion:
+    """How a muscle's pulley moves with the eye.
+
+    ``"fixed"``: fixed in the orbit (the paper's model). ``"functions"``:
+    OpenSim's MovingPathPoint, the pulley's x, y and z (m, head frame) each a
+    :class:`Function` of ``coordinate``, evaluated at that coordinate clamped
+    to its range (as OpenSim does). ``"follows"``: active pulleys after
+    Demer et al. (2000, IOVS 41:1280) and Kono, Clark & Demer (2002, IOVS
+    43:2179): the pulley turns about the globe centre by ``gain`` times the
+    horizontal and vertical rotations of the eye (0 = fixed; 0.5 = the
+    half-angle behaviour of the active-pulley hypothesis)."""
+
+    kind: str = "fixed"
+    coordinate: str = "add_abd"
+    x: Function | None = None
+    y: Function | None = None
+    z: Function | None = None
+    gain: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in PULLEY_MOTIONS:
+            raise ValueError(f"PulleyMotion.kind must be one of {', '.join(PULLEY_MOTIONS)}, not {self.kind!r}")
+        if self.kind == "functions":
+            if self.coordinate not in COORDINATE_NAMES:
+                raise ValueError(f"PulleyMotion.coordinate must be one of {', '.join(COORDINATE_NAMES)}, "
+                                 f"not {self.coordinate!r}")
+            for a in ("x", "y", "z"):
+                if not isinstance(getattr(self, a), Function):
+                    raise TypeError(f"PulleyMotion(kind='functions') needs {a} as an eyesim.Function")
+
+    @classmethod
+    def follows(cls, gain: float) -> "PulleyMotion":
+        return cls(kind="follows", gain=float(gain))
+
+    @classmethod
+    def functions(cls, coordinate: str, x: Function, y: Function, z: Function) -> "PulleyMotion":
+        return cls(kind="functions", coordinate=coordinate, x=x, y=y, z=z)
+
+    def _plain(self) -> dict[str, Any]:
+        if self.kind == "functions":
+            return {"kind": "functions", "coordinate": self.coordinate, "x": self.x._plain(),  # type: ignore[union-attr]
+                    "y": self.y._plain(), "z": self.z._plain()}  # type: ignore[union-attr]
+        if self.kind == "follows":
+            return {"kind": "follows", "gain": float(self.gain)}
+        return {"kind": "fixed"}
+
+
+def _pulley_motion_from_plain(d: Any, what: str) -> PulleyMotion:
+    if isinstance(d, PulleyMotion):
+        return d
+    if not isinstance(d, dict):
+        raise TypeError(f"{what} must be a table {{kind: ...}}")
+    d = dict(d)
+    for a in ("x", "y", "z"):
+        if isinstance(d.get(a), dict):
+            f = dict(d[a])
+            for k in ("coefficients", "x", "y"):
+                if k in f:
+                    f[k] = tuple(f[k])
+            d[a] = _build(Function, f, f"{what}.{a}")
+    return _build(PulleyMotion, d, what)
+
+
 @dataclass(frozen=True)
 class Muscle:
     """One extraocular muscle: path points (m, head frame; the insertion at
-    primary position) and Millard parameters."""
+    primary position, the pulley at primary position if it moves) and
+    Millard parameters."""
 
     name: str
     origin: Vec3
@@ -85,6 +207,14 @@ class Muscle:
     active_force_length: ActiveForceLength = ActiveForceLength()
     passive_force_length: PassiveForceLength = PassiveForceLength()
     force_velocity: ForceVelocity = ForceVelocity()
+    pulley_motion: PulleyMotion = PulleyMotion()
+
+    def _plain(self) -> dict[str, Any]:
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        for k in ("active_force_length", "passive_force_length", "force_velocity"):
+            d[k] = dataclasses.asdict(d[k])
+        d["pulley_motion"] = self.pulley_motion._plain()
+        return d
 
 
 @dataclass(frozen=True)
@@ -136,8 +266,24 @@ class Model:
     coordinate_ranges: tuple[tuple[float, float], ...] = ((-0.698132, 0.698132), (-0.698132, 0.698132),
                                                           (-0.174533, 0.174533))
     default_q: tuple[float, float, float] = (0.0, 0.0, 0.0)  # rad, e.g. a model file's default values
+    # the joint's axes (body-fixed sequence, head frame): the right eye's y, z, x;
+    # a left eye's -y, z, -x, so that +add_abd adducts and +inc_exc excyclotorts either eye
+    joint_axes: tuple[Vec3, Vec3, Vec3] = ((0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0))
+    side: Literal["right", "left"] = "right"
+    moving_point_rule: MovingPointRule = "exact"
 
     def __post_init__(self) -> None:
+        if self.side not in ("right", "left"):
+            raise ValueError(f"side must be 'right' or 'left', not {self.side!r}")
+        if self.moving_point_rule not in ("exact", "opensim"):
+            raise ValueError(f"moving_point_rule must be 'exact' or 'opensim', not {self.moving_point_rule!r}")
+        axes = np.asarray(self.joint_axes, dtype=float)
+        if axes.shape != (3, 3) or not np.all(np.isfinite(axes)):
+            raise ValueError(f"joint_axes must be three 3-vectors, got {self.joint_axes!r}")
+        object.__setattr__(self, "joint_axes", tuple(tuple(float(v) for v in a) for a in axes))
+        for m in self.muscles:
+            if not isinstance(m.pulley_motion, PulleyMotion):
+                raise TypeError(f"{m.name}.pulley_motion must be an eyesim.PulleyMotion")
         if tuple(m.name for m in self.muscles) != MUSCLE_NAMES:
             raise ValueError(f"muscles must be, in order, {MUSCLE_NAMES}")
         if self.wrap_arc not in ("geodesic", "opensim_chords"):
@@ -159,9 +305,11 @@ class Model:
 
     def _core_parameters(self) -> dict[str, Any]:
         """The physics the C++ core needs, as plain data."""
-        return {"globe": dataclasses.asdict(self.globe), "muscles": [dataclasses.asdict(m) for m in self.muscles],
+        return {"globe": dataclasses.asdict(self.globe), "muscles": [m._plain() for m in self.muscles],
                 "tissue": dataclasses.asdict(self.tissue), "wrap_sphere_radius": tuple(self.wrap_sphere_radius),
-                "wrap_arc": self.wrap_arc}
+                "wrap_arc": self.wrap_arc, "moving_point_rule": self.moving_point_rule,
+                "joint_axes": [list(a) for a in self.joint_axes],
+                "coordinate_ranges": [list(r) for r in self.coordinate_ranges]}
 
     @property
     def _compiled(self) -> Any:
@@ -175,8 +323,7 @@ class Model:
 
     def __reduce__(self) -> tuple[Any, ...]:
         # the compiled model is rebuilt on first use after unpickling
-        return (Model, (self.globe, self.muscles, self.tissue, self.wrap_sphere_radius, self.wrap_arc,
-                        self.coordinate_ranges, self.default_q))
+        return (Model, tuple(getattr(self, f.name) for f in dataclasses.fields(self)))
 
     # -- construction --------------------------------------------------------
     @classmethod
@@ -205,6 +352,52 @@ class Model:
         changes path LENGTHS only; moment arms, lengthening speeds and force
         directions stay the exact geodesic's, as in OpenSim."""
         return dataclasses.replace(self, wrap_arc=rule)
+
+    def with_moving_point_rule(self, rule: MovingPointRule) -> "Model":
+        """``"exact"`` (default): a moving pulley's generalized forces are the
+        path's virtual work, -T dL/dP . dP/dq, so that every moment arm is
+        -dL/dq. ``"opensim"``: as OpenSim 4.6 computes them, which skips
+        path segments whose two ends lie on one body (its
+        GeometryPath::addInEquivalentForces), so the origin-to-pulley
+        segment's share of the pulley's work is lost (its moment arms then
+        differ from -dL/dq of its own lengths; measured up to 3.8 mm on the
+        test model), and differentiates the pulley's functions at the
+        unclamped coordinate. Lengths and lengthening speeds are exact under
+        both rules."""
+        if rule not in ("exact", "opensim"):
+            raise ValueError(f"moving_point_rule must be 'exact' or 'opensim', not {rule!r}")
+        return dataclasses.replace(self, moving_point_rule=rule)
+
+    def mirrored(self) -> "Model":
+        """The mirror image of this eye across the head's midsagittal plane
+        (z -> -z): ``Model.upat().mirrored()`` is the paper's left eye. Its
+        joint axes are mirrored too (n -> -M n, M = diag(1, 1, -1)), so that
+        the coordinates keep their anatomical meaning (+add_abd adduction,
+        +sup_inf elevation, +inc_exc excyclotorsion) and its lengths and
+        moment arms at q equal this eye's at q; its rotation matrix is
+        R_left(q) = M R_right(q) M. Mirroring twice gives the original."""
+        m = _model_from_plain(_core.mirrored(self._core_parameters()))
+        return dataclasses.replace(m, default_q=self.default_q, side="left" if self.side == "right" else "right")
+
+    def with_active_pulleys(self, gain: float = 0.5, muscles: tuple[str, ...] = ("LR", "MR", "SR", "IR")) -> "Model":
+        """A copy whose rectus pulleys (or ``muscles``) turn about the globe
+        centre by ``gain`` times the eye's horizontal and vertical rotation
+        (the active-pulley hypothesis: Demer et al. 2000, IOVS 41:1280;
+        Kono, Clark & Demer 2002, IOVS 43:2179, who measured the rectus
+        pulleys shifting with gaze). 0 is the paper's fixed pulleys; 0.5 the
+        half-angle behaviour (the pulleys turn by half the eye's rotation)."""
+        from ._validation import finite_number
+
+        g = finite_number(gain, "gain", low=0, high=1)
+        model = self
+        for name in muscles:
+            model = model.with_muscle(name, pulley_motion=PulleyMotion.follows(g))
+        return model
+
+    def rotation(self, q: Any) -> np.ndarray:
+        """The globe's orientation in the head (..., 3, 3) at gazes q (..., 3)
+        rad; its first column is the line of sight."""
+        return _core.rotations(self._compiled, as_gaze_array(q, "q"))
 
     # -- names -----------------------------------------------------------------
     @property
@@ -374,12 +567,15 @@ def _plain(model: "Model") -> dict[str, Any]:
     d = {f.name: getattr(model, f.name) for f in dataclasses.fields(model) if f.init}
     return {
         "globe": dataclasses.asdict(d["globe"]),
-        "muscles": [dataclasses.asdict(m) for m in d["muscles"]],
+        "muscles": [m._plain() for m in d["muscles"]],
         "tissue": dataclasses.asdict(d["tissue"]),
         "wrap_sphere_radius": list(d["wrap_sphere_radius"]),
         "wrap_arc": d["wrap_arc"],
         "coordinate_ranges": [list(r) for r in d["coordinate_ranges"]],
         "default_q": list(d["default_q"]),
+        "joint_axes": [list(a) for a in d["joint_axes"]],
+        "side": d["side"],
+        "moving_point_rule": d["moving_point_rule"],
     }
 
 
@@ -395,7 +591,7 @@ def _build(cls: type, data: Any, what: str) -> Any:
 
 def _model_from_plain(d: dict[str, Any]) -> "Model":
     unknown = sorted(set(d) - {"globe", "muscles", "tissue", "wrap_sphere_radius", "wrap_arc",
-                               "coordinate_ranges", "default_q"})
+                               "coordinate_ranges", "default_q", "joint_axes", "side", "moving_point_rule"})
     if unknown:
         raise TypeError(f"unknown model entries {unknown}")
     muscles = []
@@ -408,6 +604,8 @@ def _model_from_plain(d: dict[str, Any]) -> "Model":
         m["active_force_length"] = _build(ActiveForceLength, m.get("active_force_length", {}), f"muscles[{j}].active_force_length")
         m["passive_force_length"] = _build(PassiveForceLength, m.get("passive_force_length", {}), f"muscles[{j}].passive_force_length")
         m["force_velocity"] = _build(ForceVelocity, m.get("force_velocity", {}), f"muscles[{j}].force_velocity")
+        if "pulley_motion" in m:
+            m["pulley_motion"] = _pulley_motion_from_plain(m["pulley_motion"], f"muscles[{j}].pulley_motion")
         muscles.append(_build(Muscle, m, f"muscles[{j}]"))
     return Model(globe=_build(Globe, d["globe"], "globe"), muscles=tuple(muscles),
                  tissue=_build(Tissue, d["tissue"], "tissue"),
@@ -415,7 +613,10 @@ def _model_from_plain(d: dict[str, Any]) -> "Model":
                  wrap_arc=d.get("wrap_arc", "geodesic"),
                  **({"coordinate_ranges": tuple(tuple(r) for r in d["coordinate_ranges"])}
                     if "coordinate_ranges" in d else {}),
-                 **({"default_q": tuple(d["default_q"])} if "default_q" in d else {}))
+                 **({"default_q": tuple(d["default_q"])} if "default_q" in d else {}),
+                 **({"joint_axes": tuple(tuple(a) for a in d["joint_axes"])} if "joint_axes" in d else {}),
+                 **({"side": d["side"]} if "side" in d else {}),
+                 **({"moving_point_rule": d["moving_point_rule"]} if "moving_point_rule" in d else {}))
 
 
 def _check_point(v: Any, what: str) -> tuple[float, float, float]:

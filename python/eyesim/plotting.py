@@ -51,6 +51,35 @@ def plot_saccade(result: Result, path: str | Path | None = None, title: str | No
     return _finish(plt, fig, path)
 
 
+def plot_binocular(result: Any, path: str | Path | None = None, title: str | None = None) -> Any:
+    """A binocular movement: each eye's horizontal and vertical angle (deg,
+    anatomical signs, desired dotted), version and vergence (deg), and the
+    two eyes' horizontal velocities (deg/s). Saves a PNG when ``path`` is given."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2), constrained_layout=True)
+    t = result.time
+    for side, style in (("right", "-"), ("left", "--")):
+        r = getattr(result, side)
+        for k, name in enumerate(COORDINATE_NAMES[:2]):
+            (line,) = ax[0].plot(t, np.degrees(r.q[:, k]), style, label=f"{side} {name}")
+            if r.desired_q is not None:
+                ax[0].plot(t, np.degrees(r.desired_q[:, k]), ":", color=line.get_color(), lw=1)
+        ax[2].plot(t, np.degrees(r.u[:, 0]), style, label=f"{side} add_abd")
+    vv = np.degrees(result.version_vergence)
+    ax[1].plot(t, vv[:, 0], label="horizontal version (+ right)")
+    ax[1].plot(t, vv[:, 1], label="vertical version (+ up)")
+    ax[1].plot(t, np.degrees(result.vergence), label="vergence (+ converging)")
+    ax[0].set(xlabel="time (s)", ylabel="angle (deg)", title="eyes (+ adduction, + elevation)")
+    ax[1].set(xlabel="time (s)", ylabel="angle (deg)", title="version and vergence")
+    ax[2].set(xlabel="time (s)", ylabel="velocity (deg/s)", title="horizontal velocities")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    return _finish(plt, fig, path)
+
+
 def plot_model(model: Any, q: Any = (0.0, 0.0, 0.0), activation: Any = None, path: str | Path | None = None,
                title: str | None = None) -> Any:
     """A 3-D drawing of the plant like the paper's Fig. 2: the globe, the wrap
@@ -68,7 +97,7 @@ def plot_model(model: Any, q: Any = (0.0, 0.0, 0.0), activation: Any = None, pat
     ax.plot_wireframe(r * np.cos(uu) * np.sin(vv), r * np.sin(uu) * np.sin(vv), r * np.cos(vv),
                       color="0.75", lw=0.4)
     # line of sight
-    R = _rotation(q)
+    R = model.rotation(q)
     sight = R @ np.array([1.0, 0, 0]) * r * 1.8
     ax.plot([0, sight[0]], [0, sight[2]], [0, sight[1]], color="k", lw=2)
     cmap = matplotlib.colormaps["coolwarm"]
@@ -97,12 +126,6 @@ def plot_model(model: Any, q: Any = (0.0, 0.0, 0.0), activation: Any = None, pat
     if title:
         ax.set_title(title)
     return _finish(plt, fig, path)
-
-
-def _rotation(q: np.ndarray) -> np.ndarray:
-    from . import _core
-
-    return np.asarray(_core.globe_rotation(tuple(float(x) for x in q)))
 
 
 def _finish(plt: Any, fig: Any, path: str | Path | None) -> Any:

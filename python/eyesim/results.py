@@ -12,35 +12,45 @@ from ._atomic import atomic_write
 from .model import COORDINATE_NAMES, MUSCLE_NAMES
 
 _MUSCLE_FIELDS = ("activation", "excitation", "force", "fiber_length", "fiber_velocity", "path_length")
-OSIM_MUSCLES = ("r_Lateral_Rectus", "r_Medial_Rectus", "r_Superior_Rectus", "r_Inferior_Rectus",
-                "r_Superior_Oblique", "r_Inferior_Oblique")
-OSIM_JOINT = "Right_Eye_Joint"
-OSIM_COORDS = tuple(f"r_eye_{c}" for c in COORDINATE_NAMES)
+_LONG_NAMES = ("Lateral_Rectus", "Medial_Rectus", "Superior_Rectus", "Inferior_Rectus", "Superior_Oblique",
+               "Inferior_Oblique")
+
+
+def osim_names(side: str = "right") -> tuple[str, tuple[str, ...], tuple[str, ...]]:
+    """The released model's OpenSim names for one eye: joint, coordinates, muscles."""
+    p = side[0]
+    return (f"{side.capitalize()}_Eye_Joint", tuple(f"{p}_eye_{c}" for c in COORDINATE_NAMES),
+            tuple(f"{p}_{n}" for n in _LONG_NAMES))
+
+
+OSIM_JOINT, OSIM_COORDS, OSIM_MUSCLES = osim_names("right")
 _COORD_FIELDS = ("q", "u", "tissue_torque", "desired_q", "desired_u")
 
 
 class Result:
     """One simulation. Arrays: ``time`` (N,) s; ``q`` (N, 3) rad, ``u`` (N, 3)
     rad/s; ``activation``, ``excitation`` (N, 6); ``desired_q``/``desired_u``
-    (N, 3) or None; and the muscle outputs ``force`` (N, 6) N,
+    (N, 3) or None; ``head_angles`` (N, 3) rad (yaw, pitch, roll) or None
+    for a still head; and the muscle outputs ``force`` (N, 6) N,
     ``fiber_length``, ``fiber_velocity``, ``path_length`` (N, 6) m, m/s, m and
     ``tissue_torque`` (N, 3) N m. A result of :func:`eyesim.simulate` computes
     the muscle outputs from its states (one pass of the kernel) the first time
     one is read. Read-only."""
 
     _OUTPUTS = ("force", "fiber_length", "fiber_velocity", "path_length", "tissue_torque")
-    __slots__ = ("time", "q", "u", "activation", "excitation", "desired_q", "desired_u", "stats", "_outputs", "_model")
+    __slots__ = ("time", "q", "u", "activation", "excitation", "desired_q", "desired_u", "head_angles", "stats",
+                 "_outputs", "_model")
 
     def __init__(self, time: np.ndarray, q: np.ndarray, u: np.ndarray, tissue_torque: np.ndarray | None = None,
                  activation: np.ndarray | None = None, excitation: np.ndarray | None = None,
                  force: np.ndarray | None = None, fiber_length: np.ndarray | None = None,
                  fiber_velocity: np.ndarray | None = None, path_length: np.ndarray | None = None,
                  desired_q: np.ndarray | None = None, desired_u: np.ndarray | None = None,
-                 stats: dict[str, Any] | None = None, model: Any = None) -> None:
+                 stats: dict[str, Any] | None = None, model: Any = None, head_angles: np.ndarray | None = None) -> None:
         init = object.__setattr__
         for name, value in (("time", time), ("q", q), ("u", u), ("activation", activation), ("excitation", excitation),
-                            ("desired_q", desired_q), ("desired_u", desired_u), ("stats", dict(stats or {})),
-                            ("_model", model)):
+                            ("desired_q", desired_q), ("desired_u", desired_u), ("head_angles", head_angles),
+                            ("stats", dict(stats or {})), ("_model", model)):
             init(self, name, value)
         init(self, "_outputs", {"force": force, "fiber_length": fiber_length, "fiber_velocity": fiber_velocity,
                                 "path_length": path_length, "tissue_torque": tissue_torque})
@@ -96,19 +106,22 @@ class Result:
         i = _index(name, MUSCLE_NAMES, "muscle")
         return {f: getattr(self, f)[:, i] for f in _MUSCLE_FIELDS if getattr(self, f) is not None}
 
-    def columns(self) -> dict[str, np.ndarray]:
-        """Flat named columns (SI units in the names)."""
+    def columns(self, prefix: str = "") -> dict[str, np.ndarray]:
+        """Flat named columns (SI units in the names), each name after ``prefix``."""
         cols: dict[str, np.ndarray] = {"time_s": self.time}
         for f in _COORD_FIELDS:
             a = getattr(self, f)
             if a is not None:
                 for k, c in enumerate(COORDINATE_NAMES):
-                    cols[f"{f}_{c}_{_UNITS[f]}"] = a[:, k]
+                    cols[f"{prefix}{f}_{c}_{_UNITS[f]}"] = a[:, k]
         for f in _MUSCLE_FIELDS:
             a = getattr(self, f)
             if a is not None:
                 for i, m in enumerate(MUSCLE_NAMES):
-                    cols[f"{f}_{m}{_MUNITS[f]}"] = a[:, i]
+                    cols[f"{prefix}{f}_{m}{_MUNITS[f]}"] = a[:, i]
+        if self.head_angles is not None and not prefix:
+            for k, n in enumerate(HEAD_ANGLES):
+                cols[f"head_{n}_rad"] = self.head_angles[:, k]
         return cols
 
     def to_dataframe(self) -> Any:
@@ -158,16 +171,27 @@ class Result:
         """OpenSim states (and controls) files, with OpenSim 4.6's column names."""
         from .sto import write_sto
 
-        labels, cols = [], []
-        for k, c in enumerate(OSIM_COORDS):
-            labels += [f"/jointset/{OSIM_JOINT}/{c}/value", f"/jointset/{OSIM_JOINT}/{c}/speed"]
-            cols += [self.q[:, k], self.u[:, k]]
-        for i, m in enumerate(OSIM_MUSCLES):
-            labels.append(f"/forceset/{m}/activation")
-            cols.append(self.activation[:, i])
+        side = self._side()
+        labels, cols = self._sto_states(side)
         write_sto(states_path, "states", labels, self.time, np.column_stack(cols))
         if controls_path is not None:
-            write_sto(controls_path, "controls", [f"/forceset/{m}" for m in OSIM_MUSCLES], self.time, self.excitation)
+            write_sto(controls_path, "controls", [f"/forceset/{m}" for m in osim_names(side)[2]], self.time,
+                      self.excitation)
+
+    def _side(self) -> str:
+        return getattr(self._model, "side", "right") if self._model is not None else "right"
+
+    def _sto_states(self, side: str) -> tuple[list[str], list[np.ndarray]]:
+        """The OpenSim states columns of this eye (as the released model names them)."""
+        joint, coords, muscles = osim_names(side)
+        labels, cols = [], []
+        for k, c in enumerate(coords):
+            labels += [f"/jointset/{joint}/{c}/value", f"/jointset/{joint}/{c}/speed"]
+            cols += [self.q[:, k], self.u[:, k]]
+        for i, m in enumerate(muscles):
+            labels.append(f"/forceset/{m}/activation")
+            cols.append(self.activation[:, i])
+        return labels, cols
 
     @classmethod
     def load(cls, path: str | os.PathLike[str], controls_path: str | os.PathLike[str] | None = None,
@@ -180,14 +204,8 @@ class Result:
         if not p.is_file():
             raise FileNotFoundError(f"no such result file: {p}")
         suffix = p.suffix.lower()
-        if suffix == ".npz":
-            with np.load(p, allow_pickle=False) as z:
-                return _from_columns({k: z[k] for k in z.files})
-        if suffix == ".csv":
-            with open(p) as fh:
-                names = fh.readline().strip().split(",")
-            data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
-            return _from_columns({n: data[:, j] for j, n in enumerate(names)})
+        if suffix in (".npz", ".csv"):
+            return _from_columns(read_columns(p), model=model)
         if suffix in (".sto", ".mot"):
             return _from_sto(p, controls_path, model)
         raise ValueError(f"Result.load: unsupported file type {p.suffix!r}; use .npz, .csv or .sto")
@@ -201,14 +219,29 @@ class Result:
             return p
         if suffix not in (".csv", ".npz"):
             raise ValueError(f"save: unsupported file type {p.suffix!r}; use .csv, .npz or .sto")
-        cols = self.columns()
-        with atomic_write(p, "wb") as fh:
-            if suffix == ".npz":
-                np.savez(fh, **cols)
-            else:
-                fh.write((",".join(cols) + "\n").encode())
-                np.savetxt(fh, np.column_stack(list(cols.values())), delimiter=",", fmt="%.10g")
+        write_columns(p, self.columns())
         return p
+
+
+def write_columns(p: Path, cols: dict[str, np.ndarray]) -> None:
+    """Named columns to .npz or .csv, atomically."""
+    with atomic_write(p, "wb") as fh:
+        if p.suffix.lower() == ".npz":
+            np.savez(fh, **cols)
+        else:
+            fh.write((",".join(cols) + "\n").encode())
+            np.savetxt(fh, np.column_stack(list(cols.values())), delimiter=",", fmt="%.10g")
+
+
+def read_columns(p: Path) -> dict[str, np.ndarray]:
+    """Named columns from .npz or .csv."""
+    if p.suffix.lower() == ".npz":
+        with np.load(p, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    with open(p) as fh:
+        names = fh.readline().strip().split(",")
+    data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
+    return {n: data[:, j] for j, n in enumerate(names)}
 
 
 def _index(name: str, names: tuple[str, ...], what: str) -> int:
@@ -217,24 +250,28 @@ def _index(name: str, names: tuple[str, ...], what: str) -> int:
     return names.index(name)
 
 
+HEAD_ANGLES = ("yaw", "pitch", "roll")
 _UNITS = {"q": "rad", "u": "rad_s", "tissue_torque": "Nm", "desired_q": "rad", "desired_u": "rad_s"}
 _MUNITS = {"activation": "", "excitation": "", "force": "_N", "fiber_length": "_m",
            "fiber_velocity": "_m_s", "path_length": "_m"}
 
 
-def _from_columns(cols: dict[str, np.ndarray]) -> Result:
+def _from_columns(cols: dict[str, np.ndarray], prefix: str = "", model: Any = None) -> Result:
     if "time_s" not in cols:
         raise ValueError("not an eyesim result: no time_s column")
-    fields: dict[str, Any] = {"time": np.asarray(cols["time_s"], dtype=float)}
+    fields: dict[str, Any] = {"time": np.asarray(cols["time_s"], dtype=float), "model": model}
     for f in _COORD_FIELDS:
-        names = [f"{f}_{c}_{_UNITS[f]}" for c in COORDINATE_NAMES]
+        names = [f"{prefix}{f}_{c}_{_UNITS[f]}" for c in COORDINATE_NAMES]
         fields[f] = np.column_stack([cols[n] for n in names]) if all(n in cols for n in names) else None
     for f in _MUSCLE_FIELDS:
-        names = [f"{f}_{m}{_MUNITS[f]}" for m in MUSCLE_NAMES]
+        names = [f"{prefix}{f}_{m}{_MUNITS[f]}" for m in MUSCLE_NAMES]
         fields[f] = np.column_stack([cols[n] for n in names]) if all(n in cols for n in names) else None
     for f in ("q", "u"):
         if fields[f] is None:
             raise ValueError(f"not an eyesim result: the {f} columns are missing")
+    names = [f"head_{n}_rad" for n in HEAD_ANGLES]
+    if all(n in cols for n in names):
+        fields["head_angles"] = np.column_stack([cols[n] for n in names])
     return Result(**fields)
 
 
@@ -246,23 +283,23 @@ def _column(labels: list[str], *names: str) -> int:
     raise ValueError(f"column {names[0]!r} not found in the .sto file")
 
 
-def _from_sto(path: Path, controls_path: Any, model: Any) -> Result:
+def _from_sto(path: Path, controls_path: Any, model: Any, side: str = "right") -> Result:
     from .sto import read_sto
 
     header, labels, data = read_sto(path)
     deg = header.get("inDegrees", "no").lower() == "yes"
+    joint, coords, muscles = osim_names(side)
     t = data[:, _column(labels, "time")]
-    q = np.column_stack([data[:, _column(labels, f"{OSIM_JOINT}/{c}/value", f"{c}/value", c)] for c in OSIM_COORDS])
-    u = np.column_stack([data[:, _column(labels, f"{OSIM_JOINT}/{c}/speed", f"{c}/speed", f"{c}_u")]
-                         for c in OSIM_COORDS])
+    q = np.column_stack([data[:, _column(labels, f"{joint}/{c}/value", f"{c}/value", c)] for c in coords])
+    u = np.column_stack([data[:, _column(labels, f"{joint}/{c}/speed", f"{c}/speed", f"{c}_u")] for c in coords])
     if deg:
         q, u = np.radians(q), np.radians(u)
-    a = np.column_stack([data[:, _column(labels, f"{m}/activation")] for m in OSIM_MUSCLES])
+    a = np.column_stack([data[:, _column(labels, f"{m}/activation")] for m in muscles])
     e = None
     if controls_path is not None:
         _, cl, cd = read_sto(controls_path)
         ct = cd[:, _column(cl, "time")]
-        e = np.column_stack([np.interp(t, ct, cd[:, _column(cl, f"/forceset/{m}", m)]) for m in OSIM_MUSCLES])
+        e = np.column_stack([np.interp(t, ct, cd[:, _column(cl, f"/forceset/{m}", m)]) for m in muscles])
     # with a model the muscle outputs come from one pass of the kernel over the
     # whole table when first read (the muscles clamp the activations they use)
     return Result(time=t, q=q, u=u, activation=a, excitation=e, model=model)
@@ -271,7 +308,7 @@ def _from_sto(path: Path, controls_path: Any, model: Any) -> Result:
 def _rebuild(slots: dict[str, Any], outputs: dict[str, Any]) -> Result:
     return Result(time=slots["time"], q=slots["q"], u=slots["u"], activation=slots["activation"],
                   excitation=slots["excitation"], desired_q=slots["desired_q"], desired_u=slots["desired_u"],
-                  stats=slots["stats"], model=slots["_model"], **outputs)
+                  head_angles=slots["head_angles"], stats=slots["stats"], model=slots["_model"], **outputs)
 
 
 def from_core(d: dict[str, Any], model: Any = None) -> Result:
@@ -279,6 +316,7 @@ def from_core(d: dict[str, Any], model: Any = None) -> Result:
     they are computed from the states (and ``model``) when first read."""
     return Result(
         time=d["time"], q=d["q"], u=d["u"], activation=d["activation"], excitation=d["excitation"],
-        desired_q=d.get("desired_q"), desired_u=d.get("desired_u"), stats=dict(d["stats"]), model=model,
+        desired_q=d.get("desired_q"), desired_u=d.get("desired_u"), head_angles=d.get("head_angles"),
+        stats=dict(d["stats"]), model=model,
         **{k: d.get(k) for k in Result._OUTPUTS},
     )

@@ -9,8 +9,10 @@ import numpy as np
 
 from . import _core
 from ._validation import as_gazes, finite_number
-from .controllers import as_controller
+from .binocular import Binocular, BinocularResult
+from .controllers import BinocularFixation, Independent, as_controller
 from .errors import SimulationError
+from .head import HeadMotion
 from .model import Model
 from .results import Result, from_core
 
@@ -27,8 +29,42 @@ MAX_RESULT_BYTES = 2 * 1024**3
 __all__ = ["simulate", "SimulationError", "ENGINES", "INTEGRATORS"]
 
 
+def _initial(model: Model, eyes: int, initial_q: Any, initial_u: Any, initial_activation: Any) -> list[tuple[Any, ...]]:
+    """One (q, u, activations) per eye: each given once for all eyes or once per eye."""
+    def per_eye(v: Any, name: str, width: int) -> list[Any]:
+        try:
+            arr = np.asarray(v, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{name} must be numbers, got {v!r}") from exc
+        if arr.shape == (width,):
+            return [v] * eyes
+        if eyes > 1 and arr.shape == (eyes, width):
+            return list(v)
+        raise ValueError(f"{name} must be {width} numbers" + (f", or {eyes} rows of {width} (one per eye)" if eyes > 1 else "")
+                         + f", got shape {arr.shape}")
+
+    qs = per_eye(model.default_q if initial_q is None else initial_q, "initial_q", 3)
+    us = per_eye(initial_u, "initial_u", 3)
+    acts = [None] * eyes if initial_activation is None else per_eye(initial_activation, "initial_activation", 6)
+    out = []
+    for q, u, a in zip(qs, us, acts):
+        q0, lead = as_gazes(q, "initial_q")
+        u0, lead_u = as_gazes(u, "initial_u")
+        if lead != () or lead_u != ():
+            raise ValueError("initial_q and initial_u must each be 3 numbers")
+        if a is None:
+            a0 = [float("nan")] * 6
+        else:
+            arr = np.asarray(a, dtype=float)
+            if arr.shape != (6,) or not np.all((arr >= 0) & (arr <= 1)):
+                raise ValueError("initial_activation must be 6 numbers in [0, 1]")
+            a0 = [float(x) for x in arr]
+        out.append((tuple(q0[0]), tuple(u0[0]), a0))
+    return out
+
+
 def check_options(
-    model: Model,
+    model: Any,
     duration_s: float = 1.0,
     output_step_s: float = 1e-3,
     accuracy: float = 1e-6,
@@ -41,8 +77,8 @@ def check_options(
 ) -> dict[str, Any]:
     """The options of :func:`simulate`, checked (a clear ValueError or
     TypeError naming the option), as the C++ core takes them."""
-    if not isinstance(model, Model):
-        raise TypeError(f"model must be an eyesim.Model, not {type(model).__name__}")
+    if not isinstance(model, (Model, Binocular)):
+        raise TypeError(f"model must be an eyesim.Model or eyesim.Binocular, not {type(model).__name__}")
     duration = finite_number(duration_s, "duration_s", low=0, low_open=True)
     step = finite_number(output_step_s, "output_step_s", low=0, low_open=True, high=duration)
     acc = finite_number(accuracy, "accuracy", low=0, high=1, low_open=True, high_open=True)
@@ -59,27 +95,18 @@ def check_options(
     eng = engine if engine is not None else ("simbody" if integ in SIMBODY_INTEGRATORS else "closed_form")
     if integ in SIMBODY_INTEGRATORS and eng != "simbody":
         raise ValueError(f"integrator {integ!r} is one of Simbody's and runs only on engine='simbody', not {eng!r}")
-    q0, lead = as_gazes(model.default_q if initial_q is None else initial_q, "initial_q")
-    u0, lead_u = as_gazes(initial_u, "initial_u")
-    if lead != () or lead_u != ():
-        raise ValueError("initial_q and initial_u must each be 3 numbers")
-    if initial_activation is None:
-        a0 = [float("nan")] * 6
-    else:
-        a = np.asarray(initial_activation, dtype=float)
-        if a.shape != (6,) or not np.all((a >= 0) & (a <= 1)):
-            raise ValueError("initial_activation must be 6 numbers in [0, 1]")
-        a0 = [float(x) for x in a]
+    eyes = model.eyes if isinstance(model, Binocular) else (model,)
+    initial = _initial(eyes[0], len(eyes), initial_q, initial_u, initial_activation)
     steps = 0
     if max_steps is not None:
         if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
             raise ValueError(f"max_steps must be a whole number >= 1, not {max_steps!r}")
         steps = int(max_steps)
     return {"duration": duration, "output_step": step, "accuracy": acc, "engine": eng, "integrator": integ,
-            "initial_q": tuple(q0[0]), "initial_u": tuple(u0[0]), "initial_activation": a0, "max_steps": steps}
+            "initial": initial, "max_steps": steps}
 
 
-def _warn_beyond_ranges(model: Model, result: Result) -> None:
+def _warn_beyond_ranges(model: Model, result: Result, eye: str = "") -> None:
     """Warn when the desired gaze left the model's coordinate ranges."""
     if result.desired_q is None:
         return
@@ -87,15 +114,27 @@ def _warn_beyond_ranges(model: Model, result: Result) -> None:
         outside = (result.desired_q[:, k] < lo) | (result.desired_q[:, k] > hi)
         if outside.any():
             j = int(np.argmax(outside))
-            warnings.warn(f"the desired gaze reaches {np.degrees(result.desired_q[j, k]):.1f} deg on "
+            warnings.warn(f"the {eye}desired gaze reaches {np.degrees(result.desired_q[j, k]):.1f} deg on "
                           f"{model.coordinate_names[k]} at t = {result.time[j]:.3g} s, beyond the model's range "
                           f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}] deg; the muscles and tissue were not fitted "
-                          "there", UserWarning, stacklevel=3)
+                          "there", UserWarning, stacklevel=4)
             return
 
 
+def _plant_controller(model: Any, controller: Any) -> Any:
+    """What the C++ core drives the eyes with."""
+    if isinstance(model, Binocular):
+        if isinstance(controller, (BinocularFixation, Independent)):
+            return controller._core_for(model)
+        raise TypeError("a binocular model needs an eyesim.BinocularFixation or eyesim.Independent(right=..., "
+                        f"left=...) controller, not {type(controller).__name__}")
+    if isinstance(controller, (BinocularFixation, Independent)):
+        raise TypeError(f"{type(controller).__name__} drives two eyes: simulate it on an eyesim.Binocular model")
+    return as_controller(controller)._core_controller
+
+
 def simulate(
-    model: Model,
+    model: Model | Binocular,
     controller: Any,
     duration_s: float = 1.0,
     output_step_s: float = 1e-3,
@@ -106,19 +145,29 @@ def simulate(
     initial_activation: Sequence[float] | None = None,
     *,
     engine: str | None = None,
+    head: HeadMotion | None = None,
     max_steps: int | None = None,
     _cancel: Any = None,
-) -> Result:
+) -> Any:
     """Integrate the eye plant driven by ``controller`` from rest at
     ``initial_q`` (rad; default ``model.default_q``, the primary position).
+
+    ``model`` is one eye (:class:`Model`; returns a :class:`Result`) or two
+    on one head (:class:`Binocular`, driven by a :class:`BinocularFixation`
+    or :class:`Independent`; returns a :class:`BinocularResult` whose
+    ``.right`` and ``.left`` are Results; ``initial_*`` are given once for
+    both eyes or once per eye). ``head``: a :class:`HeadMotion`, the head's
+    prescribed rotation (the eyes' equations in the turning head frame; a
+    :class:`VOR` in the controller reads it); None holds the head still.
 
     Outputs at exact multiples of ``output_step_s`` (and at ``duration_s``).
     Activations start at equilibrium with the starting excitations unless
     ``initial_activation`` (6 values in [0, 1]) is given. The GIL is released
     while C++ integrates; Ctrl-C stops the run.
 
-    ``engine``: ``"closed_form"`` (the reduced equations, head fixed) or
-    ``"simbody"`` (the eye as a Simbody component). ``integrator``:
+    ``engine``: ``"closed_form"`` (the reduced equations; one or two eyes) or
+    ``"simbody"`` (the eye as a Simbody component, under a head body when the
+    head turns; one eye). ``integrator``:
     ``"rodas4"`` (default; a stiff Rosenbrock method with the exact
     Jacobian) or ``"dopri5"`` on either engine, or Simbody's own
     ``"rk-merson"``, ``"rk3"``, ``"rk-feldberg"``, ``"cpodes"`` (which imply
@@ -133,11 +182,21 @@ def simulate(
     the failure."""
     opts = check_options(model, duration_s, output_step_s, accuracy, integrator, initial_q, initial_u,
                          initial_activation, engine, max_steps)
-    c = as_controller(controller)
+    if head is not None and not isinstance(head, HeadMotion):
+        raise TypeError(f"head must be an eyesim.HeadMotion or None, not {type(head).__name__}")
+    c = _plant_controller(model, controller)
+    eyes = model.eyes if isinstance(model, Binocular) else (model,)
     # the muscle outputs are computed from the states when first read
-    d = _core.simulate(model._compiled, c._core_controller, outputs=False, cancel=_cancel, **opts)
-    result = from_core(d, model)
-    _warn_beyond_ranges(model, result)
+    d = _core.simulate([m._compiled for m in eyes], c, outputs=False, cancel=_cancel,
+                       head=None if head is None else head._core, **opts)
+    stats = dict(d["stats"])
+    results = [from_core({"time": d["time"], "stats": stats, "head_angles": d.get("head_angles"), **e}, m)
+               for e, m in zip(d["eyes"], eyes)]
+    for r, m, side in zip(results, eyes, ("right ", "left ") if len(eyes) > 1 else ("",)):
+        _warn_beyond_ranges(m, r, side)
+    result: Any = results[0]
+    if isinstance(model, Binocular):
+        result = BinocularResult(results[0], results[1], d.get("head_angles"), stats, model)
     if d["failure"]:
         raise SimulationError(d["failure"], result)
     return result

@@ -1,10 +1,12 @@
-// eyesim: the human eye plant of Filip, Stanev & Moustakas (2018) on Simbody.
+// eyesim: the human eye plant of Filip, Stanev & Moustakas (2018) on Simbody:
+// one eye, or two on a head that may turn.
 //
 // Layers, each a folder:
 //   model/        parameters (plain data) and the compiled EyeModel
 //   physics/      the one evaluation of the eye's physics and its Jacobian,
 //                 over model + data; globe kinematics, paths, muscles, tissue, statics
-//   control/      controllers: where the excitations come from
+//   control/      controllers: where the excitations come from (one eye, or
+//                 two by Hering's law), and the head's prescribed motion
 //   engines/      ODE systems built from them: closed_form (the reduced
 //                 equations) and simbody (SimbodyEye in a Simbody system)
 //   integrators/  steppers behind one interface: rodas4, dopri5, Simbody's own
@@ -13,6 +15,7 @@
 
 #include "eyesim/model/curves.h"
 #include "eyesim/model/eye_model.h"
+#include "eyesim/model/function.h"
 #include "eyesim/model/parameters.h"
 #include "eyesim/physics/evaluate.h"
 #include "eyesim/physics/globe.h"
@@ -23,6 +26,9 @@
 #include "eyesim/control/controller.h"
 #include "eyesim/control/fixation.h"
 #include "eyesim/control/prescribed.h"
+#include "eyesim/control/head_motion.h"
+#include "eyesim/control/plant_controller.h"
+#include "eyesim/control/binocular.h"
 #include "eyesim/engines/engine.h"
 #include "eyesim/engines/closed_form.h"
 #include "eyesim/engines/simbody_eye.h"

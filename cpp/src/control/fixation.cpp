@@ -1,5 +1,7 @@
 #include "eyesim/control/fixation.h"
 
+#include "eyesim/control/head_motion.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -42,7 +44,49 @@ void pdExcitations(const PDGains& g, const SimTK::Vec3& dq, const SimTK::Vec3& d
     splitExcitations(e, out);
 }
 
-PDTracker::PDTracker(const PDGains& gains) : gains_(gains) { checkGains(gains); }
+void Vor::desired(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const {
+    q = qd = qdd = SimTK::Vec3(0);
+    if (gain == 0 || !in.head) return;
+    const HeadAngles h = in.head->angles(in.time - latency);
+    const JointAxes& eye = in.axes ? *in.axes : rightEyeAxes();
+    const JointAxes head = rightEyeAxes();  // yaw, pitch, roll turn about the head's y, z, x
+    for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j) {
+            const double m = -gain * SimTK::dot(eye[k], head[j]);
+            q[k] += m * h.q[j];
+            qd[k] += m * h.qd[j];
+            qdd[k] += m * h.qdd[j];
+        }
+}
+
+void activeMuscle(int axis, double e, int& muscle, double& sign) {
+    // the active muscle of the pair carries |e|; the vertical pair's roles are
+    // mirrored (SR for e > 0), as in splitExcitations
+    if (axis == 1) {
+        muscle = e > 0 ? SR : IR;
+        sign = e > 0 ? 1.0 : -1.0;
+    } else {
+        muscle = e < 0 ? kPairs[axis][0] : kPairs[axis][1];
+        sign = e < 0 ? -1.0 : 1.0;
+    }
+}
+
+void validateGains(const PDGains& gains, const Vor& vor) {
+    checkGains(gains);
+    if (!(std::isfinite(vor.gain) && vor.gain >= 0)) throw std::invalid_argument("VOR gain must be finite and >= 0");
+    if (!(std::isfinite(vor.latency) && vor.latency >= 0)) throw std::invalid_argument("VOR latency must be finite and >= 0");
+}
+
+PDTracker::PDTracker(const PDGains& gains, const Vor& vor) : gains_(gains), vor_(vor) { validateGains(gains, vor); }
+
+void PDTracker::target(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const {
+    trajectory(in.time, q, qd, qdd);
+    SimTK::Vec3 rq, rqd, rqdd;
+    vor_.desired(in, rq, rqd, rqdd);
+    q += rq;
+    qd += rqd;
+    qdd += rqdd;
+}
 
 bool PDTracker::desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const {
     SimTK::Vec3 qdd;
@@ -50,31 +94,29 @@ bool PDTracker::desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const {
     return true;
 }
 
+bool PDTracker::desired(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qdot) const {
+    SimTK::Vec3 qdd;
+    target(in, q, qdot, qdd);
+    return true;
+}
+
 void PDTracker::computeExcitations(const ControlInput& in, Excitations& out) const {
     SimTK::Vec3 dq, du, ddu;
-    trajectory(in.time, dq, du, ddu);
+    target(in, dq, du, ddu);
     pdExcitations(gains_, dq, du, in.q, in.u, out);
 }
 
 void PDTracker::computeExcitationPartials(const ControlInput& in, ExcitationPartials& out) const {
     SimTK::Vec3 dq, du, ddu;
-    trajectory(in.time, dq, du, ddu);
+    target(in, dq, du, ddu);
     const double kp[3] = {gains_.kp_horizontal, gains_.kp_vertical, gains_.kp_torsion};
     const double kd[3] = {gains_.kd_horizontal, gains_.kd_vertical, gains_.kd_torsion};
     out = {};
     for (int k = 0; k < 3; ++k) {
         const double e = kp[k] * (dq[k] - in.q[k]) + kd[k] * (du[k] - in.u[k]);
-        // the active muscle of the pair carries |e|; the vertical pair's roles
-        // are mirrored (SR for e > 0), as in splitExcitations
         int muscle;
         double sign;
-        if (k == 1) {
-            muscle = e > 0 ? SR : IR;
-            sign = e > 0 ? 1.0 : -1.0;
-        } else {
-            muscle = e < 0 ? kPairs[k][0] : kPairs[k][1];
-            sign = e < 0 ? -1.0 : 1.0;
-        }
+        activeMuscle(k, e, muscle, sign);
         out.dq(muscle, k) = -sign * kp[k];
         out.du(muscle, k) = -sign * kd[k];
         out.dt[muscle] = sign * (kp[k] * du[k] + kd[k] * ddu[k]);
@@ -82,8 +124,8 @@ void PDTracker::computeExcitationPartials(const ControlInput& in, ExcitationPart
 }
 
 FixationController::FixationController(double horizontal, double vertical, double velocity, double onset,
-                                       const PDGains& gains)
-    : PDTracker(gains) {
+                                       const PDGains& gains, const Vor& vor)
+    : PDTracker(gains, vor) {
     if (!(std::isfinite(horizontal) && std::isfinite(vertical)))
         throw std::invalid_argument("fixation targets must be finite");
     if (!(std::isfinite(velocity) && velocity > 0)) throw std::invalid_argument("saccade velocity must be finite and > 0");
@@ -98,7 +140,8 @@ void FixationController::trajectory(double t, SimTK::Vec3& q, SimTK::Vec3& qd, S
     q[2] = qd[2] = qdd[2] = 0;
 }
 
-GazePlan::GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains) : PDTracker(gains) {
+GazePlan::GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains, const Vor& vor)
+    : PDTracker(gains, vor) {
     if (fixations.empty()) throw std::invalid_argument("a gaze plan needs at least one fixation");
     if (!(std::isfinite(velocity) && velocity > 0)) throw std::invalid_argument("saccade velocity must be finite and > 0");
     double h = 0, v = 0, last = -std::numeric_limits<double>::infinity();

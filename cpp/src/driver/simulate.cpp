@@ -31,10 +31,12 @@ void validate(const SimulationOptions& o) {
     if (o.output_step > o.duration) bad("output_step_s must not exceed duration_s");
     if (!(o.accuracy > 0 && o.accuracy < 1)) bad("accuracy must be in (0, 1)");
     if (o.duration / o.output_step > 5e7) bad("duration_s / output_step_s gives more than 5e7 samples");
-    for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(o.initial_q[k]) || !std::isfinite(o.initial_u[k])) bad("initial_q and initial_u must be finite");
-    for (double a : o.initial_activation)
-        if (!std::isnan(a) && !(a >= 0 && a <= 1)) bad("initial_activation must be in [0, 1]");
+    for (const EyeStart& e : o.initial) {
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(e.q[k]) || !std::isfinite(e.u[k])) bad("initial_q and initial_u must be finite");
+        for (double a : e.activation)
+            if (!std::isnan(a) && !(a >= 0 && a <= 1)) bad("initial_activation must be in [0, 1]");
+    }
     if (o.max_steps < 0) bad("max_steps must be >= 0");
     const std::string engine = resolvedEngine(o);
     if (engine != "closed_form" && engine != "simbody") bad("engine must be closed_form or simbody, not '" + engine + "'");
@@ -46,9 +48,8 @@ void validate(const SimulationOptions& o) {
 
 namespace {
 
-// Writes one sample into row k of the preallocated arrays.
-void store(SimulationResult& r, long k, double t, const EyeSample& s) {
-    r.time[k] = t;
+// Writes eye sample s into row k of its preallocated arrays.
+void store(EyeRecord& r, long k, const EyeSample& s) {
     for (int j = 0; j < 3; ++j) {
         r.q[3 * k + j] = s.q[j];
         r.u[3 * k + j] = s.u[j];
@@ -62,11 +63,19 @@ void store(SimulationResult& r, long k, double t, const EyeSample& s) {
         r.activation[at] = s.activation[i];
         r.excitation[at] = s.excitation[i];
     }
+}
+
+void store(SimulationResult& r, long k, double t, const PlantSample& s, const HeadMotion* head) {
+    r.time[k] = t;
+    for (std::size_t e = 0; e < r.eyes.size(); ++e) store(r.eyes[e], k, s[e]);
+    if (head) {
+        const SimTK::Vec3 a = head->angles(t).q;
+        for (int j = 0; j < 3; ++j) r.head_angles[3 * k + j] = a[j];
+    }
     r.samples = k + 1;
 }
 
-void allocate(SimulationResult& r, std::size_t n, bool desired) {
-    r.time.assign(n, 0.0);
+void allocate(EyeRecord& r, std::size_t n, bool desired) {
     for (auto* v : {&r.q, &r.u}) v->assign(3 * n, 0.0);
     for (auto* v : {&r.activation, &r.excitation}) v->assign(kNumMuscles * n, 0.0);
     r.has_desired = desired;
@@ -80,32 +89,41 @@ void allocate(SimulationResult& r, std::size_t n, bool desired) {
 void truncate(SimulationResult& r) {
     const std::size_t n = static_cast<std::size_t>(r.samples);
     r.time.resize(n);
-    for (auto* v : {&r.q, &r.u, &r.desired_q, &r.desired_u})
-        if (!v->empty()) v->resize(3 * n);
-    for (auto* v : {&r.activation, &r.excitation}) v->resize(kNumMuscles * n);
+    if (!r.head_angles.empty()) r.head_angles.resize(3 * n);
+    for (EyeRecord& e : r.eyes) {
+        for (auto* v : {&e.q, &e.u, &e.desired_q, &e.desired_u})
+            if (!v->empty()) v->resize(3 * n);
+        for (auto* v : {&e.activation, &e.excitation}) v->resize(kNumMuscles * n);
+    }
 }
 
 }  // namespace
 
-SimulationResult simulate(EyeModelPtr model, std::shared_ptr<const Controller> controller, const SimulationOptions& o) {
+SimulationResult simulate(std::vector<EyeModelPtr> eyes, std::shared_ptr<const PlantController> controller,
+                          const SimulationOptions& o) {
     validate(o);
-    if (!model) throw std::invalid_argument("simulate needs a model");
+    if (eyes.empty()) throw std::invalid_argument("simulate needs a model");
+    for (const EyeModelPtr& m : eyes)
+        if (!m) throw std::invalid_argument("simulate needs a model");
     if (!controller) throw std::invalid_argument("simulate needs a controller");
     SimulationResult r;
     r.engine = resolvedEngine(o);
     r.integrator = o.integrator;
-    const std::unique_ptr<EyeEngine> engine = makeEngine(r.engine, model, controller);
+    const std::unique_ptr<EyeEngine> engine = makeEngine(r.engine, eyes, controller, o.head);
     const std::unique_ptr<Stepper> stepper = makeStepper(o.integrator, *engine, o.accuracy);
     const std::vector<double> times = outputTimes(o.duration, o.output_step);
-    SimTK::Vec3 dq, du;
-    allocate(r, times.size(), controller->desired(0.0, dq, du));
+    const int n = engine->eyes();
 
     std::vector<double> x(static_cast<std::size_t>(engine->size()));
-    EyeSample sample;
-    engine->initialState(0.0, o.initial_q, o.initial_u, o.initial_activation, x.data());
+    PlantSample sample;
+    engine->initialState(0.0, o.initial, x.data());
     engine->checkState(0.0, x.data());
     engine->sample(0.0, x.data(), sample);
-    store(r, 0, 0.0, sample);
+    r.eyes.resize(static_cast<std::size_t>(n));
+    r.time.assign(times.size(), 0.0);
+    if (o.head) r.head_angles.assign(3 * times.size(), 0.0);
+    for (int e = 0; e < n; ++e) allocate(r.eyes[e], times.size(), sample[e].has_desired);
+    store(r, 0, 0.0, sample, o.head.get());
     try {
         stepper->initialize(0.0, x.data());
         const double end = times.back();
@@ -123,7 +141,7 @@ SimulationResult simulate(EyeModelPtr model, std::shared_ptr<const Controller> c
             for (double v : x)
                 if (!std::isfinite(v)) throw std::runtime_error("the state became non-finite");
             engine->sample(times[k], x.data(), sample);
-            store(r, static_cast<long>(k), times[k], sample);
+            store(r, static_cast<long>(k), times[k], sample, o.head.get());
         }
     } catch (const std::exception& e) {
         std::ostringstream os;
@@ -131,21 +149,28 @@ SimulationResult simulate(EyeModelPtr model, std::shared_ptr<const Controller> c
         r.failure = os.str();
     }
     truncate(r);
-    if (o.outputs) {  // one pass of the kernel over the recorded states
-        StateOutputs out = evaluateOutputs(*model, static_cast<std::size_t>(r.samples), r.q.data(), r.u.data(),
-                                           r.activation.data());
-        r.force = std::move(out.force);
-        r.fiber_length = std::move(out.fiber_length);
-        r.fiber_velocity = std::move(out.fiber_velocity);
-        r.path_length = std::move(out.path_length);
-        r.tissue_torque = std::move(out.tissue_torque);
-    }
+    if (o.outputs)  // one pass of the kernel over the recorded states
+        for (int e = 0; e < n; ++e) {
+            EyeRecord& er = r.eyes[e];
+            StateOutputs out = evaluateOutputs(*eyes[e], static_cast<std::size_t>(r.samples), er.q.data(), er.u.data(),
+                                               er.activation.data());
+            er.force = std::move(out.force);
+            er.fiber_length = std::move(out.fiber_length);
+            er.fiber_velocity = std::move(out.fiber_velocity);
+            er.path_length = std::move(out.path_length);
+            er.tissue_torque = std::move(out.tissue_torque);
+        }
     const StepperStats st = stepper->stats();
     r.steps = st.steps;
     r.rejected_steps = st.rejected;
     r.rhs_evaluations = st.evaluations;
     r.jacobian_evaluations = st.jacobians;
     return r;
+}
+
+SimulationResult simulate(EyeModelPtr model, std::shared_ptr<const Controller> controller, const SimulationOptions& o) {
+    if (!controller) throw std::invalid_argument("simulate needs a controller");
+    return simulate(std::vector<EyeModelPtr>{std::move(model)}, std::make_shared<OneEye>(std::move(controller)), o);
 }
 
 SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller> controller, const SimulationOptions& o) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "eyesim/engines/closed_form.h"
 #include "eyesim/engines/simbody_engine.h"
@@ -29,33 +30,62 @@ void OdeSystem::jacobian(double t, const double* x, double* dfdx, double* dfdt) 
     for (int i = 0; i < n; ++i) dfdt[i] = (fp[i] - fm[i]) / (2 * h);
 }
 
-EyeEngine::EyeEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller)
-    : model_(std::move(model)), controller_(std::move(controller)) {
-    if (!model_) throw std::invalid_argument("an engine needs a model");
+EyeEngine::EyeEngine(std::vector<EyeModelPtr> models, std::shared_ptr<const PlantController> controller,
+                     std::shared_ptr<const HeadMotion> head)
+    : models_(std::move(models)), controller_(std::move(controller)), head_(std::move(head)) {
+    if (models_.empty() || models_.size() > static_cast<std::size_t>(kMaxEyes))
+        throw std::invalid_argument("an engine needs one or two eye models");
+    for (const EyeModelPtr& m : models_)
+        if (!m) throw std::invalid_argument("an engine needs a model for every eye");
     if (!controller_) throw std::invalid_argument("an engine needs a controller");
+    if (controller_->eyes() != eyes())
+        throw std::invalid_argument("the controller drives " + std::to_string(controller_->eyes()) + " eye(s), the model has " +
+                                    std::to_string(eyes()));
 }
 
-void EyeEngine::checkState(double t, const double* x) const { checkSingularity(x[kQ + 1], t); }
-
-void EyeEngine::breakpoints(double t0, double t1, const double* x, std::vector<Breakpoint>& out) {
-    kinks_.clear();
-    controller_->breakpoints(t0, t1, kinks_);
-    for (const Kink& k : kinks_) {
-        double sharp = 0;
-        for (int i = 0; i < kNumMuscles; ++i) {
-            const double a = x[kActivation + i];
-            double da, du;  // the larger of the two sides' rates: a kink may switch between them
-            activationRatePartials(model_->muscle(i), a, a + 1e-9, da, du);
-            double da2, du2;
-            activationRatePartials(model_->muscle(i), a, a - 1e-9, da2, du2);
-            sharp = std::max(sharp, std::max(du, du2) * std::abs(k.slope_jump[i]) / (1 + std::abs(a)));
-        }
-        out.push_back({k.time, sharp});
+void EyeEngine::checkState(double t, const double* x) const {
+    for (int i = 0; i < eyes(); ++i) {
+        const double* xi = x + kStateSize * i;
+        checkSingularity(model(i).axes(), SimTK::Vec3(xi[kQ], xi[kQ + 1], xi[kQ + 2]), t);
     }
 }
 
-void EyeEngine::desired(double t, EyeSample& out) const {
-    out.has_desired = controller_->desired(t, out.desired_q, out.desired_u);
+void EyeEngine::input(double t, const double* x, PlantInput& in) const {
+    in.eyes = eyes();
+    for (int i = 0; i < in.eyes; ++i) {
+        const double* xi = x + kStateSize * i;
+        ControlInput& c = in.eye[i];
+        c.time = t;
+        c.q = SimTK::Vec3(xi[kQ], xi[kQ + 1], xi[kQ + 2]);
+        c.u = SimTK::Vec3(xi[kU], xi[kU + 1], xi[kU + 2]);
+        c.head = head_.get();
+        c.axes = &model(i).axes();
+    }
+}
+
+void EyeEngine::breakpoints(double t0, double t1, const double* x, std::vector<Breakpoint>& out) {
+    for (int e = 0; e < eyes(); ++e) {
+        kinks_.clear();
+        controller_->breakpoints(t0, t1, e, kinks_);
+        const double* xe = x + kStateSize * e;
+        for (const Kink& k : kinks_) {
+            double sharp = 0;
+            for (int i = 0; i < kNumMuscles; ++i) {
+                const double a = xe[kActivation + i];
+                double da, du;  // the larger of the two sides' rates: a kink may switch between them
+                activationRatePartials(model(e).muscle(i), a, a + 1e-9, da, du);
+                double da2, du2;
+                activationRatePartials(model(e).muscle(i), a, a - 1e-9, da2, du2);
+                sharp = std::max(sharp, std::max(du, du2) * std::abs(k.slope_jump[i]) / (1 + std::abs(a)));
+            }
+            out.push_back({k.time, sharp});
+        }
+    }
+}
+
+void EyeEngine::desired(const PlantInput& in, PlantSample& out) const {
+    for (int i = 0; i < eyes(); ++i)
+        out[i].has_desired = controller_->desired(in, i, out[i].desired_q, out[i].desired_u);
 }
 
 void fillSample(const double* x, const Excitations& e, EyeSample& out) {
@@ -71,10 +101,13 @@ void fillSample(const double* x, const Excitations& e, EyeSample& out) {
     }
 }
 
-std::unique_ptr<EyeEngine> makeEngine(const std::string& name, EyeModelPtr model,
-                                      std::shared_ptr<const Controller> controller) {
-    if (name == "closed_form") return std::make_unique<ClosedFormEngine>(std::move(model), std::move(controller));
-    if (name == "simbody") return std::make_unique<SimbodyEngine>(std::move(model), std::move(controller));
+std::unique_ptr<EyeEngine> makeEngine(const std::string& name, std::vector<EyeModelPtr> models,
+                                      std::shared_ptr<const PlantController> controller,
+                                      std::shared_ptr<const HeadMotion> head) {
+    if (name == "closed_form")
+        return std::make_unique<ClosedFormEngine>(std::move(models), std::move(controller), std::move(head));
+    if (name == "simbody")
+        return std::make_unique<SimbodyEngine>(std::move(models), std::move(controller), std::move(head));
     throw std::invalid_argument("engine must be closed_form or simbody, not '" + name + "'");
 }
 

@@ -6,16 +6,66 @@ namespace eyesim {
 
 using namespace SimTK;
 
-SimbodyEngine::SimbodyEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller)
-    : EyeEngine(model, controller),
+namespace {
+
+// The head's angles as a prescribed motion of its Gimbal (q = the angles).
+class PrescribedHead : public Motion::Custom::Implementation {
+public:
+    explicit PrescribedHead(std::shared_ptr<const HeadMotion> head) : head_(std::move(head)) {}
+    Motion::Level getLevel(const State&) const override { return Motion::Position; }
+    void calcPrescribedPosition(const State& s, int, Real* q) const override { copy(head_->angles(s.getTime()).q, q); }
+    void calcPrescribedPositionDot(const State& s, int, Real* q) const override { copy(head_->angles(s.getTime()).qd, q); }
+    void calcPrescribedPositionDotDot(const State& s, int, Real* q) const override {
+        copy(head_->angles(s.getTime()).qdd, q);
+    }
+
+private:
+    static void copy(const Vec3& v, Real* out) {
+        for (int k = 0; k < 3; ++k) out[k] = v[k];
+    }
+    std::shared_ptr<const HeadMotion> head_;
+};
+
+// Ground for a still head; else a head body on a Gimbal whose angles follow
+// the motion (yaw, pitch, roll about the head's y, z, x, as the right eye's joint).
+MobilizedBody headBody(SimbodyMatterSubsystem& matter, const std::shared_ptr<const HeadMotion>& head) {
+    if (!head) return matter.Ground();
+    Mat33 m;
+    const JointAxes a = rightEyeAxes();
+    for (int k = 0; k < 3; ++k) m.col(k) = a[k];
+    const Rotation P(m, true);
+    // its inertia does not matter: the motion is prescribed
+    MobilizedBody::Gimbal body(matter.Ground(), Transform(P, Vec3(0)), Body::Rigid(MassProperties(4.5, Vec3(0), UnitInertia(0.02))),
+                               Transform(P, Vec3(0)));
+    Motion::Custom(body, new PrescribedHead(head));
+    return body;
+}
+
+std::shared_ptr<const Controller> singleController(const std::shared_ptr<const PlantController>& c,
+                                                    const std::vector<EyeModelPtr>& models) {
+    if (models.size() != 1 || !c || !c->single())
+        throw std::invalid_argument("the simbody engine runs one eye; binocular models run on the closed_form engine");
+    return c->single();
+}
+
+}  // namespace
+
+SimbodyEngine::SimbodyEngine(std::vector<EyeModelPtr> models, std::shared_ptr<const PlantController> controller,
+                             std::shared_ptr<const HeadMotion> head)
+    : EyeEngine(models, controller, head),
       matter_(system_),
       forces_(system_),
-      eye_(matter_, forces_, matter_.Ground(), Transform(), model) {
-    eye_.setController(controller_);
+      head_body_(headBody(matter_, head_)),
+      eye_(matter_, forces_, head_body_, Transform(), models.at(0)) {
+    eye_.setController(singleController(controller_, models_));
+    eye_.setHeadMotion(head_);
     // one force element: no force-level thread pool (batches run engines in parallel)
     forces_.setNumberOfThreads(1);
     state_ = system_.realizeTopology();
 }
+
+SimbodyEngine::SimbodyEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller)
+    : SimbodyEngine(std::vector<EyeModelPtr>{std::move(model)}, std::make_shared<OneEye>(std::move(controller))) {}
 
 void SimbodyEngine::toState(double t, const double* x, State& s) const {
     // whole vectors at once: each of setOneQ/U would invalidate the stages again
@@ -28,6 +78,8 @@ void SimbodyEngine::toState(double t, const double* x, State& s) const {
     // raw values: an integrator may overshoot [0, 1] by its error (the muscles clamp)
     Vector& z = forces_.updZ(s);
     for (int i = 0; i < kNumMuscles; ++i) z[eye_.firstActivationIndex() + i] = x[kActivation + i];
+    // the head's angles and rates at t (Simbody's own integrators do this themselves)
+    if (head_) system_.prescribe(s);
 }
 
 void SimbodyEngine::fromState(const State& s, double* x) const {
@@ -61,46 +113,46 @@ void SimbodyEngine::jacobian(double t, const double* x, double* dfdx, double* df
         OdeSystem::jacobian(t, x, dfdx, dfdt);
         return;
     }
-    checkSingularity(x[kQ + 1], t);
-    ControlInput in;
-    in.time = t;
-    in.q = Vec3(x[kQ], x[kQ + 1], x[kQ + 2]);
-    in.u = Vec3(x[kU], x[kU + 1], x[kU + 2]);
-    Excitations e;
+    // the same physics as the closed form: the kernel's exact Jacobian
+    checkState(t, x);
+    PlantInput in;
+    input(t, x, in);
+    PlantExcitations e;
     controller_->computeExcitations(in, e);
-    ExcitationPartials de;
+    PlantPartials de;
     controller_->computeExcitationPartials(in, de);
     double f[kStateSize];
-    evaluateJacobian(*model_, x, e, de, data_, f, dfdx, dfdt);
+    HeadState hs;
+    if (head_) hs = head_->state(t);
+    evaluateJacobian(model(0), x, e[0], de[0][0], data_, f, dfdx, dfdt, head_ ? &hs : nullptr);
 }
 
-void SimbodyEngine::initialState(double t0, const Vec3& q0, const Vec3& u0,
-                                 const std::array<double, kNumMuscles>& activation, double* x) {
+void SimbodyEngine::initialState(double t0, const PlantStart& start, double* x) {
     state_.setTime(t0);
-    eye_.setCoordinates(state_, q0);
-    eye_.setSpeeds(state_, u0);
+    eye_.setCoordinates(state_, start[0].q);
+    eye_.setSpeeds(state_, start[0].u);
     system_.realize(state_, Stage::Velocity);
     eye_.setActivationsToEquilibrium(state_);
     for (int i = 0; i < kNumMuscles; ++i)
-        if (!std::isnan(activation[i])) eye_.setActivation(state_, i, activation[i]);
+        if (!std::isnan(start[0].activation[i])) eye_.setActivation(state_, i, start[0].activation[i]);
     fromState(state_, x);
 }
 
-void SimbodyEngine::sample(double t, const double* x, EyeSample& out) {
+void SimbodyEngine::sample(double t, const double* x, PlantSample& out) {
+    PlantInput in;
+    input(t, x, in);
     Excitations e;
     if (controller_->needsSimbodyState()) {
         toState(t, x, state_);
         system_.realize(state_, Stage::Velocity);
         eye_.computeExcitations(state_, e);
     } else {
-        ControlInput in;
-        in.time = t;
-        in.q = Vec3(x[kQ], x[kQ + 1], x[kQ + 2]);
-        in.u = Vec3(x[kU], x[kU + 1], x[kU + 2]);
-        controller_->computeExcitations(in, e);
+        PlantExcitations pe;
+        controller_->computeExcitations(in, pe);
+        e = pe[0];
     }
-    fillSample(x, e, out);
-    desired(t, out);
+    fillSample(x, e, out[0]);
+    desired(in, out);
 }
 
 }  // namespace eyesim

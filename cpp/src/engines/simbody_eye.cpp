@@ -10,12 +10,17 @@ namespace eyesim {
 using namespace SimTK;
 
 namespace {
-// Gimbal's X-Y-Z body sequence becomes Y-Z-X in the eye frame when its F and M
-// frames are turned by the axis permutation x->y, y->z, z->x.
-Rotation axisPermutation() {
-    Mat33 m(0, 0, 1,
-            1, 0, 0,
-            0, 1, 0);
+// Gimbal's X-Y-Z body sequence becomes the joint's axis sequence (a0, a1, a2)
+// in the eye frame when its F and M frames are turned by the rotation whose
+// columns are those axes (the right eye's: x->y, y->z, z->x). Only mutually
+// orthogonal right-handed axes make a Gimbal.
+Rotation jointFrame(const JointAxes& a) {
+    Mat33 m;
+    for (int k = 0; k < 3; ++k) m.col(k) = a[k];
+    if ((~m * m - identity33()).norm() > 1e-12 || SimTK::det(m) < 0)
+        throw std::invalid_argument(
+            "the simbody engine needs the joint's three axes mutually orthogonal and right-handed; "
+            "use the closed_form engine for other joints");
     return Rotation(m, true);
 }
 
@@ -39,6 +44,7 @@ struct SimbodyEye::Impl {
     MobilizedBodyIndex parent;
     Transform X_PE;
     std::shared_ptr<const Controller> controller;
+    std::shared_ptr<const HeadMotion> head;  // what the controller's vestibular sense reads
     ZIndex z0;
     DiscreteVariableIndex excitationVar;
     CacheEntryIndex cacheIndex;  // the kernel's EyeData, lazy from Stage::Dynamics
@@ -52,6 +58,8 @@ struct SimbodyEye::Impl {
             in.time = s.getTime();
             in.q = q(s);
             in.u = u(s);
+            in.head = head.get();
+            in.axes = &model->axes();
             in.state = &s;
             in.eye = &eye;
             controller->computeExcitations(in, e);
@@ -68,7 +76,7 @@ struct SimbodyEye::Impl {
     const EyeData& data(const State& s, const SimbodyEye& eye) const {
         EyeData& d = Value<EyeData>::updDowncast(forces->updCacheEntry(s, cacheIndex));
         if (forces->isCacheValueRealized(s, cacheIndex)) return d;
-        checkSingularity(globe.getOneQ(s, 1), s.getTime());
+        checkSingularity(model->axes(), q(s), s.getTime());
         double x[kStateSize], xdot[kStateSize];
         const Vec3 qs = q(s), us = u(s);
         const Vector& z = forces->getZ(s);
@@ -89,6 +97,10 @@ struct SimbodyEye::Impl {
     // reactions on the head at the pulley and origin, so that they sum to zero.
     // Added to the bodies' spatial forces directly (torque about the body
     // origin, force, in Ground) with the rotations fetched once per evaluation.
+    // A pulley that moves with the eye adds, as OpenSim's MovingPathPoint
+    // does, the mobility forces -T dL/dP . dP/dq on the globe's coordinates:
+    // the work its motion does on the path (OpenSim's share of it under
+    // MovingPointRule::OpenSim).
     struct Frames {
         Rotation R_GE;    // eye (head) frame in Ground
         Rotation R_GB;    // globe body in Ground
@@ -105,16 +117,19 @@ struct SimbodyEye::Impl {
         f.globe = globe.getMobilizedBodyIndex();
         return f;
     }
-    void applyMuscle(const Frames& f, int i, const EyeData& d, Vector_<SpatialVec>& bodyForces) const {
-        const double T = d.muscle[i].fiber.tension;
+    void applyMuscle(const State& s, const Frames& f, int i, const EyeData& d, Vector_<SpatialVec>& bodyForces,
+                     Vector& mobilityForces) const {
+        const MuscleData& md = d.muscle[i];
+        const double T = md.fiber.tension;
         const MuscleParameters& m = model->muscle(i);
+        const Vec3& pulley = md.pulley.point;
         const PathGeometry g = muscleGeometry(*model, d, i);
         // on the globe: the pull at the insertion and the sphere's push at the centre (the body origin)
         const Vec3 pull = f.R_GE * (T * g.insertion_direction);
         const Vec3 push = f.R_GE * (-T * (g.pulley_direction + g.insertion_direction));
         bodyForces[f.globe] += SpatialVec((f.R_GB * m.insertion) % pull, pull + push);
         // on the head: the reactions at the pulley and at the origin
-        const Vec3 first = m.pulley - m.origin;
+        const Vec3 first = pulley - m.origin;
         const double l1 = first.norm();
         Vec3 onPulley = T * g.pulley_direction;
         if (l1 > 0) {
@@ -124,7 +139,10 @@ struct SimbodyEye::Impl {
             bodyForces[f.head] += SpatialVec((f.p_GH_GE + f.R_GE * m.origin) % F, F);
         }
         const Vec3 F = f.R_GE * onPulley;
-        bodyForces[f.head] += SpatialVec((f.p_GH_GE + f.R_GE * m.pulley) % F, F);
+        bodyForces[f.head] += SpatialVec((f.p_GH_GE + f.R_GE * pulley) % F, F);
+        if (model->pulleyMoves(i))
+            for (int k = 0; k < kNumCoordinates; ++k)
+                globe.applyOneMobilityForce(s, k, -T * SimTK::dot(md.dL_dP_force, Vec3(md.dP_dq.col(k))), mobilityForces);
     }
 };
 
@@ -147,7 +165,7 @@ public:
         const SimbodyEye::Impl& d = *impl_;
         const EyeData& data = d.data(s, eye_);
         const SimbodyEye::Impl::Frames frames = d.frames(s);
-        for (int i = 0; i < kNumMuscles; ++i) d.applyMuscle(frames, i, data, bodyForces);
+        for (int i = 0; i < kNumMuscles; ++i) d.applyMuscle(s, frames, i, data, bodyForces, mobilityForces);
         for (int k = 0; k < kNumCoordinates; ++k) d.globe.applyOneMobilityForce(s, k, data.tissue_force[k], mobilityForces);
     }
 
@@ -189,7 +207,7 @@ SimbodyEye::SimbodyEye(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& fo
     const GlobeParameters& gp = d.model->parameters().globe;
     Body::Rigid body(MassProperties(gp.mass, Vec3(0), UnitInertia(d.model->inertia() / gp.mass)));
     body.addDecoration(Transform(), DecorativeSphere(gp.radius).setColor(White).setOpacity(0.5));
-    const Rotation P = axisPermutation();
+    const Rotation P = jointFrame(d.model->axes());
     d.globe = MobilizedBody::Gimbal(matter.updMobilizedBody(d.parent), X_parent_eye * Transform(P, Vec3(0)), body,
                                     Transform(P, Vec3(0)));
     Force::Custom(forces, new EyeForces(impl_, *this));
@@ -200,6 +218,7 @@ const Parameters& SimbodyEye::parameters() const { return impl_->model->paramete
 const MuscleCurves& SimbodyEye::curves(int i) const { checkMuscle(i); return impl_->model->curves(i); }
 const MobilizedBody& SimbodyEye::globe() const { return impl_->globe; }
 void SimbodyEye::setController(std::shared_ptr<const Controller> c) { impl_->controller = std::move(c); }
+void SimbodyEye::setHeadMotion(std::shared_ptr<const HeadMotion> head) { impl_->head = std::move(head); }
 std::shared_ptr<const Controller> SimbodyEye::controller() const { return impl_->controller; }
 
 double SimbodyEye::coordinate(const State& s, int k) const { checkCoordinate(k); return impl_->globe.getOneQ(s, k); }
@@ -305,9 +324,11 @@ Vec3 SimbodyEye::muscleGeneralizedForce(const State& s, int i) const {
     const Impl& d = *impl_;
     const EyeData& data = this->data(s);
     Vector_<SpatialVec> bodyForces(d.matter->getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
-    d.applyMuscle(d.frames(s), i, data, bodyForces);
-    Vector f;
-    d.matter->multiplyBySystemJacobianTranspose(s, bodyForces, f);
+    Vector f(d.matter->getNumMobilities(), 0.0);
+    d.applyMuscle(s, d.frames(s), i, data, bodyForces, f);
+    Vector fb;
+    d.matter->multiplyBySystemJacobianTranspose(s, bodyForces, fb);
+    f += fb;
     const int u0 = d.globe.getFirstUIndex(s);
     return Vec3(f[u0], f[u0 + 1], f[u0 + 2]);
 }

@@ -34,6 +34,7 @@ EyeModel::EyeModel(const Parameters& p) : p_(p), inertia_(p.globe.momentOfInerti
         radius_[i] = rho;
         pulley_[i] = pulleySide(m.origin, m.pulley, rho);
         insertion_[i] = pathEnd(m.insertion.norm(), rho);
+        anyMoves_ = anyMoves_ || pulleyMoves(i);
     }
 }
 

@@ -75,12 +75,37 @@ bool finite3(const SimTK::Vec3& v) {
 }
 }  // namespace
 
+namespace {
+void checkPulleyMotion(const MuscleParameters& m, const std::string& n) {
+    const PulleyMotion& pm = m.pulley_motion;
+    if (pm.kind == PulleyMotion::Kind::Functions) {
+        check(pm.coordinate >= 0 && pm.coordinate < 3, n + "pulley_motion.coordinate", pm.coordinate, "0, 1 or 2");
+        for (const Function& f : pm.location)
+            for (double c : f.coefficients())
+                check(std::isfinite(c), n + "pulley_motion function coefficient", c, "finite");
+    } else if (pm.kind == PulleyMotion::Kind::Follows) {
+        check(std::isfinite(pm.gain) && pm.gain >= 0 && pm.gain <= 1, n + "pulley_motion.gain", pm.gain, "in [0, 1]");
+    }
+}
+}  // namespace
+
 void validate(const Parameters& p) {
     check(std::isfinite(p.globe.radius) && p.globe.radius > 0, "globe.radius", p.globe.radius, "> 0");
     check(std::isfinite(p.globe.mass) && p.globe.mass > 0, "globe.mass", p.globe.mass, "> 0");
     check(std::isfinite(p.globe.inertia) && p.globe.inertia >= 0, "globe.inertia", p.globe.inertia, ">= 0 (0: solid sphere)");
     for (const WrapSphere& s : p.wrap_spheres)
         check(std::isfinite(s.radius) && s.radius > 0, "wrap sphere " + s.name + " radius", s.radius, "> 0");
+    for (int k = 0; k < 3; ++k) {
+        const SimTK::Vec3& a = p.joint_axes[k];
+        if (!(finite3(a) && std::abs(a.norm() - 1) < 1e-9))
+            throw std::invalid_argument("joint_axes[" + std::to_string(k) + "] must be a unit vector");
+        const auto& r = p.coordinate_ranges[k];
+        if (!(std::isfinite(r[0]) && std::isfinite(r[1]) && r[0] < r[1]))
+            throw std::invalid_argument(std::string("coordinate_ranges[") + coordinateName(k) + "] must be finite with low < high");
+    }
+    for (int k = 0; k < 2; ++k)
+        if (std::abs(SimTK::dot(p.joint_axes[k], p.joint_axes[k + 1])) > 1 - 1e-9)
+            throw std::invalid_argument("joint_axes: two consecutive axes are parallel (the joint would turn about one axis twice)");
     const TissueParameters& t = p.tissue;
     check(std::isfinite(t.linear_stiffness) && t.linear_stiffness >= 0, "tissue.linear_stiffness", t.linear_stiffness, ">= 0");
     check(std::isfinite(t.cubic_stiffness) && t.cubic_stiffness >= 0, "tissue.cubic_stiffness", t.cubic_stiffness, ">= 0");
@@ -94,6 +119,7 @@ void validate(const Parameters& p) {
         const double r = p.wrap_spheres[m.wrap_sphere].radius;
         check(m.pulley.norm() > r, n + "pulley distance from the globe centre", m.pulley.norm(), "greater than the wrap sphere radius");
         check(m.insertion.norm() > r, n + "insertion distance from the globe centre", m.insertion.norm(), "greater than the wrap sphere radius");
+        checkPulleyMotion(m, n);
         check(std::isfinite(m.max_isometric_force) && m.max_isometric_force >= 0, n + "max_isometric_force", m.max_isometric_force, ">= 0 N");
         check(std::isfinite(m.optimal_fiber_length) && m.optimal_fiber_length > 0, n + "optimal_fiber_length", m.optimal_fiber_length, "> 0 m");
         check(std::isfinite(m.tendon_slack_length) && m.tendon_slack_length >= 0, n + "tendon_slack_length", m.tendon_slack_length, ">= 0 m");
@@ -108,6 +134,20 @@ void validate(const Parameters& p) {
             throw std::invalid_argument(n + e.what());
         }
     }
+}
+
+Parameters mirrored(const Parameters& p) {
+    Parameters m = p;
+    auto flip = [](const SimTK::Vec3& v) { return SimTK::Vec3(v[0], v[1], -v[2]); };
+    for (MuscleParameters& mu : m.muscles) {
+        mu.origin = flip(mu.origin);
+        mu.pulley = flip(mu.pulley);
+        mu.insertion = flip(mu.insertion);
+        if (mu.pulley_motion.kind == PulleyMotion::Kind::Functions)
+            mu.pulley_motion.location[2] = mu.pulley_motion.location[2].negated();
+    }
+    for (SimTK::Vec3& a : m.joint_axes) a = SimTK::Vec3(0.0 - a[0], 0.0 - a[1], a[2] + 0.0);  // -M a, no negative zeros
+    return m;
 }
 
 }  // namespace eyesim

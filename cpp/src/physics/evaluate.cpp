@@ -1,5 +1,6 @@
 #include "eyesim/physics/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,9 +16,57 @@ namespace {
 Vec3 qOf(const double* x) { return Vec3(x[kQ], x[kQ + 1], x[kQ + 2]); }
 Vec3 uOf(const double* x) { return Vec3(x[kU], x[kU + 1], x[kU + 2]); }
 
+// The pulley of muscle i at q, and its first (and, for order 2, second)
+// derivatives in q.
+void pulleyAt(const EyeModel& m, int i, const Vec3& q, int order, MuscleData& md) {
+    const MuscleParameters& mp = m.muscle(i);
+    const PulleyMotion& pm = mp.pulley_motion;
+    md.dP_dq = zero33();
+    if (order >= 2) md.d2P_dq = {zero33(), zero33(), zero33()};
+    if (pm.kind == PulleyMotion::Kind::Fixed) {
+        md.pulley = m.pulley(i);
+        return;
+    }
+    Vec3 P;
+    if (pm.kind == PulleyMotion::Kind::Functions) {
+        // OpenSim evaluates the functions at the coordinate clamped to its
+        // range: beyond it the pulley stands still
+        const int c = pm.coordinate;
+        const auto& range = m.parameters().coordinate_ranges[c];
+        const double v = std::min(range[1], std::max(range[0], q[c]));
+        const bool inside = q[c] > range[0] && q[c] < range[1];
+        Vec3 dP, d2P;
+        for (int k = 0; k < 3; ++k) pm.location[k].evaluate(v, P[k], dP[k], d2P[k]);
+        if (!inside && m.parameters().moving_point_rule == MovingPointRule::OpenSim) {
+            // OpenSim's getdPointdQ differentiates at the unclamped coordinate
+            Vec3 unused;
+            for (int k = 0; k < 3; ++k) pm.location[k].evaluate(q[c], unused[k], dP[k], d2P[k]);
+        }
+        if (inside || m.parameters().moving_point_rule == MovingPointRule::OpenSim) {
+            md.dP_dq.col(c) = dP;
+            if (order >= 2) md.d2P_dq[c].col(c) = d2P;
+        }
+    } else {  // Follows: P = Rot(a0, g q0) Rot(a1, g q1) P0
+        const auto& axes = m.parameters().joint_axes;
+        const double g = pm.gain;
+        const Mat33 R0 = axisRotation(axes[0], g * q[0]);
+        P = R0 * (axisRotation(axes[1], g * q[1]) * mp.pulley);
+        const Vec3 a0 = axes[0], a1 = R0 * axes[1];
+        md.dP_dq.col(0) = g * SimTK::cross(a0, P);
+        md.dP_dq.col(1) = g * SimTK::cross(a1, P);
+        if (order >= 2) {
+            md.d2P_dq[0].col(0) = g * g * SimTK::cross(a0, SimTK::cross(a0, P));
+            md.d2P_dq[0].col(1) = md.d2P_dq[1].col(0) = g * g * SimTK::cross(a0, SimTK::cross(a1, P));
+            md.d2P_dq[1].col(1) = g * g * SimTK::cross(a1, SimTK::cross(a1, P));
+        }
+    }
+    md.pulley = pulleySide(mp.origin, P, m.sphereRadius(i));
+}
+
 // The part of an evaluation after the kinematics: excitations, fibers,
 // forces, accelerations, activation rates.
-void dynamicsFromKinematics(const EyeModel& m, const double* x, const Excitations& e, EyeData& d, double* xdot) {
+void dynamicsFromKinematics(const EyeModel& m, const double* x, const Excitations& e, const HeadState* head,
+                            EyeData& d, double* xdot) {
     const Vec3 q = qOf(x), u = uOf(x);
     Vec3 G(0.0);
     for (int i = 0; i < kNumMuscles; ++i) {
@@ -31,13 +80,20 @@ void dynamicsFromKinematics(const EyeModel& m, const double* x, const Excitation
     d.muscle_force = G;
     d.tissue_force = tissueForces(m.parameters().tissue, q, u);
     const GlobeKinematics& g = d.globe;
+    d.frame_terms = g.Jdot_u;
+    if (head) d.frame_terms += head->angular_acceleration + SimTK::cross(head->angular_velocity, g.w);
     // (J^T J)^-1 f = J^-1 J^-T f
-    d.udot = g.Jinv * (~g.Jinv * (G + d.tissue_force)) / m.inertia() - g.Jinv * g.Jdot_u;
+    d.udot = g.Jinv * (~g.Jinv * (G + d.tissue_force) / m.inertia() - d.frame_terms);
     for (int k = 0; k < 3; ++k) {
         xdot[kQ + k] = u[k];
         xdot[kU + k] = d.udot[k];
     }
     for (int i = 0; i < kNumMuscles; ++i) xdot[kActivation + i] = d.muscle[i].activation_rate;
+}
+
+Mat33 outer(const Vec3& a, const Vec3& b) {
+    return Mat33(a[0] * b[0], a[0] * b[1], a[0] * b[2], a[1] * b[0], a[1] * b[1], a[1] * b[2], a[2] * b[0],
+                 a[2] * b[1], a[2] * b[2]);
 }
 
 }  // namespace
@@ -47,19 +103,31 @@ Vec3 tissueForces(const TissueParameters& t, const Vec3& q, const Vec3& u) {
 }
 
 void evaluateKinematics(const EyeModel& m, const Vec3& q, const Vec3& u, int order, EyeData& d) {
-    globeKinematics(q, u, d.globe);
-    const GlobeKinematics& g = d.globe;
     const Parameters& p = m.parameters();
+    globeKinematics(p.joint_axes, q, u, d.globe);
+    const GlobeKinematics& g = d.globe;
     for (int i = 0; i < kNumMuscles; ++i) {
         const MuscleParameters& mp = p.muscles[i];
         MuscleData& md = d.muscle[i];
         md.insertion = g.R * mp.insertion;
-        evaluatePath(m.pulley(i), md.insertion, m.insertionEnd(i), m.sphereRadius(i), p.wrap_arc, order, md.path);
-        // dL/dq_k = dL/dr . (J_k x r) = J_k . (r x dL/dr): only the insertion
-        // moves relative to the (fixed) pulley and the (centred) sphere
+        const bool moves = m.pulleyMoves(i);
+        if (moves) pulleyAt(m, i, q, order, md);
+        else md.pulley = m.pulley(i);
+        evaluatePath(md.pulley, md.insertion, m.insertionEnd(i), m.sphereRadius(i), p.wrap_arc, order, md.path);
+        // dL/dq_k = dL/dr . (J_k x r) = J_k . (r x dL/dr), plus the pulley's
+        // motion: dL/dP . dP/dq_k
         const Vec3 lever = SimTK::cross(md.insertion, md.path.dL_dr);
-        const Vec3 grad = ~g.J * lever;
-        md.moment_arm = -grad;
+        Vec3 grad = ~g.J * lever;
+        // OpenSim's forces skip the origin-to-pulley segment (both ends in the head)
+        const bool opensim = moves && p.moving_point_rule == MovingPointRule::OpenSim;
+        md.dL_dP_force = opensim ? Vec3(md.path.dL_dP - md.pulley.first_dir) : md.path.dL_dP;
+        Vec3 force_grad = grad;
+        if (moves) {
+            grad += ~md.dP_dq * md.path.dL_dP;
+            force_grad += ~md.dP_dq * md.dL_dP_force;
+        }
+        md.dlength = grad;
+        md.moment_arm = -force_grad;
         md.speed = SimTK::dot(grad, u);
         if (order < 2) continue;
         for (int k = 0; k < 3; ++k) md.dr_dq.col(k) = SimTK::cross(g.J.col(k), md.insertion);
@@ -72,21 +140,41 @@ void evaluateKinematics(const EyeModel& m, const Vec3& q, const Vec3& u, int ord
                 const Vec3 rkl = SimTK::cross(g.dJ[l].col(k), md.insertion) + SimTK::cross(g.J.col(k), md.dr_dq.col(l));
                 H(k, l) += SimTK::dot(md.path.dL_dr, rkl);
             }
+        if (moves) {
+            const Mat33& DP = md.dP_dq;
+            md.dlength_dq += ~DP * md.path.dRule_dP;
+            const Mat33 cross = ~DP * (md.path.d2L_dPr * md.dr_dq);
+            H += ~DP * (md.path.d2L_dPP * DP) + cross + ~cross;
+            for (int k = 0; k < 3; ++k)
+                for (int l = 0; l < 3; ++l) H(k, l) += SimTK::dot(md.path.dL_dP, md.d2P_dq[l].col(k));
+        }
         md.hessian = H;
+        md.force_jacobian = H;
+        if (opensim && md.pulley.first_length > 0) {
+            // d/dq_l of (dP/dq_k . u1), u1 the unit vector origin -> P: the share OpenSim leaves out
+            const Vec3 u1 = md.pulley.first_dir;
+            const Mat33 proj = (identity33() - outer(u1, u1)) / md.pulley.first_length;
+            const Mat33& DP = md.dP_dq;
+            for (int k = 0; k < 3; ++k)
+                for (int l = 0; l < 3; ++l)
+                    md.force_jacobian(k, l) -= SimTK::dot(md.d2P_dq[l].col(k), u1) +
+                                               SimTK::dot(Vec3(DP.col(k)), proj * Vec3(DP.col(l)));
+        }
     }
 }
 
-void evaluateDynamics(const EyeModel& m, const double* x, const Excitations& e, EyeData& d, double* xdot) {
+void evaluateDynamics(const EyeModel& m, const double* x, const Excitations& e, EyeData& d, double* xdot,
+                      const HeadState* head) {
     evaluateKinematics(m, qOf(x), uOf(x), 1, d);
-    dynamicsFromKinematics(m, x, e, d, xdot);
+    dynamicsFromKinematics(m, x, e, head, d, xdot);
 }
 
 void evaluateJacobian(const EyeModel& m, const double* x, const Excitations& e, const ExcitationPartials& de,
-                      EyeData& d, double* xdot, double* dfdx, double* dfdt) {
+                      EyeData& d, double* xdot, double* dfdx, double* dfdt, const HeadState* head) {
     constexpr int n = kStateSize;
     const Vec3 q = qOf(x), u = uOf(x);
     evaluateKinematics(m, q, u, 2, d);
-    dynamicsFromKinematics(m, x, e, d, xdot);
+    dynamicsFromKinematics(m, x, e, head, d, xdot);
     for (int k = 0; k < n * n; ++k) dfdx[k] = 0;
     for (int k = 0; k < n; ++k) dfdt[k] = 0;
     auto J = [&](int row, int col) -> double& { return dfdx[row * n + col]; };
@@ -99,52 +187,57 @@ void evaluateJacobian(const EyeModel& m, const double* x, const Excitations& e, 
         dfu(k, k) = -t.damping;
     }
     std::array<Vec3, kNumMuscles> dfa;
-    double dadot_da[kNumMuscles], dadot_de[kNumMuscles];
+    double dadot_da[kNumMuscles];
     for (int i = 0; i < kNumMuscles; ++i) {
-        const MuscleData& md = d.muscle[i];
+        MuscleData& md = d.muscle[i];
         const FiberState& fs = md.fiber;
-        const Vec3 grad = -md.moment_arm;
-        // T(L_rule(q), v = grad(q) . u, a)
+        const Vec3 grad = -md.moment_arm;  // what the forces use (the length's gradient but for OpenSim's rule)
+        // T(L_rule(q), v = dL/dq . u, a)
         const Vec3 dT_dq = fs.dtension_dlength * md.dlength_dq + fs.dtension_dspeed * (md.hessian * u);
-        const Vec3 dT_du = fs.dtension_dspeed * grad;
+        const Vec3 dT_du = fs.dtension_dspeed * md.dlength;
         // G = -sum T grad
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c) {
-                dfq(r, c) -= grad[r] * dT_dq[c] + fs.tension * md.hessian(r, c);
-                dfu(r, c) -= grad[r] * dT_du[c];
-            }
+        dfq -= outer(grad, dT_dq) + fs.tension * md.force_jacobian;
+        dfu -= outer(grad, dT_du);
         dfa[i] = -fs.dtension_dactivation * grad;
-        activationRatePartials(m.muscle(i), x[kActivation + i], e[i], dadot_da[i], dadot_de[i]);
+        activationRatePartials(m.muscle(i), x[kActivation + i], e[i], dadot_da[i], md.dactivation_rate_de);
     }
 
-    // udot = A^-1 f / I - J^-1 b, A = J^T J, b = Jdot u
+    // udot = A^-1 f / I - J^-1 b, A = J^T J, b = Jdot u + dW/dt + W x (J u)
     const GlobeKinematics& g = d.globe;
     const double I = m.inertia();
     const Mat33 Ainv = g.Jinv * ~g.Jinv;
-    const Vec3 y = d.udot + g.Jinv * g.Jdot_u;  // A^-1 f / I
-    const Vec3 Jib = g.Jinv * g.Jdot_u;
-    const Mat33 db_dq = jdotUPartialQ(q, u);
+    const Vec3 Jib = g.Jinv * d.frame_terms;
+    const Vec3 y = d.udot + Jib;  // A^-1 f / I
+    const Mat33 db_dq = jdotUPartialQ(g, u);
+    const Vec3 W = head ? head->angular_velocity : Vec3(0);
     for (int c = 0; c < 3; ++c) {
         const Mat33 dA = ~g.dJ[c] * g.J + ~g.J * g.dJ[c];
-        const Vec3 col = Ainv * dfq.col(c) / I - Ainv * (dA * y) + g.Jinv * (g.dJ[c] * Jib) - g.Jinv * db_dq.col(c);
-        const Vec3 db_du = g.dJ[c] * u + g.Jdot.col(c);
-        const Vec3 colu = Ainv * dfu.col(c) / I - g.Jinv * db_du;
+        const Vec3 dbq = Vec3(db_dq.col(c)) + SimTK::cross(W, g.dJ[c] * u);
+        const Vec3 col = Ainv * dfq.col(c) / I - Ainv * (dA * y) + g.Jinv * (g.dJ[c] * Jib) - g.Jinv * dbq;
+        const Vec3 dbu = g.dJ[c] * u + Vec3(g.Jdot.col(c)) + SimTK::cross(W, Vec3(g.J.col(c)));
+        const Vec3 colu = Ainv * dfu.col(c) / I - g.Jinv * dbu;
         for (int r = 0; r < 3; ++r) {
             J(kU + r, kQ + c) = col[r];
             J(kU + r, kU + c) = colu[r];
         }
         J(kQ + c, kU + c) = 1.0;
     }
+    if (head) {  // the head's rotation depends on time
+        const Vec3 dbt = head->angular_jerk + SimTK::cross(head->angular_acceleration, g.w);
+        const Vec3 col = -(g.Jinv * dbt);
+        for (int r = 0; r < 3; ++r) dfdt[kU + r] = col[r];
+    }
     for (int i = 0; i < kNumMuscles; ++i) {
         const Vec3 col = Ainv * dfa[i] / I;
         for (int r = 0; r < 3; ++r) J(kU + r, kActivation + i) = col[r];
         // da/dt depends on a and, through the controller, on t, q and u
+        const double dade = d.muscle[i].dactivation_rate_de;
         J(kActivation + i, kActivation + i) = dadot_da[i];
         for (int c = 0; c < 3; ++c) {
-            J(kActivation + i, kQ + c) = dadot_de[i] * de.dq(i, c);
-            J(kActivation + i, kU + c) = dadot_de[i] * de.du(i, c);
+            J(kActivation + i, kQ + c) = dade * de.dq(i, c);
+            J(kActivation + i, kU + c) = dade * de.du(i, c);
         }
-        dfdt[kActivation + i] = dadot_de[i] * de.dt[i];
+        dfdt[kActivation + i] = dade * de.dt[i];
     }
 }
 
@@ -178,7 +271,7 @@ StateOutputs evaluateOutputs(const EyeModel& m, std::size_t n, const double* q, 
 }
 
 PathGeometry muscleGeometry(const EyeModel& m, const EyeData& d, int i) {
-    return pathGeometry(m.pulley(i), d.muscle[i].insertion, m.insertionEnd(i), m.sphereRadius(i));
+    return pathGeometry(d.muscle[i].pulley, d.muscle[i].insertion, m.insertionEnd(i), m.sphereRadius(i));
 }
 
 }  // namespace eyesim

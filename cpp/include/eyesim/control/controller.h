@@ -12,6 +12,7 @@
 namespace eyesim {
 
 class SimbodyEye;
+class HeadMotion;
 
 /// A time where the excitations have a kink (a table's knot), and how much
 /// each muscle's excitation slope jumps there (1/s).
@@ -20,13 +21,16 @@ struct Kink {
     Excitations slope_jump{};
 };
 
-/// What a controller sees: time and the globe's coordinates and speeds, and,
-/// when the eye runs inside a Simbody system, that system's state and the eye
-/// (for sensors elsewhere in a larger model, e.g. a head's velocity).
+/// What a controller sees: time and the globe's coordinates and speeds; the
+/// head's prescribed rotation, if it turns (the vestibular sense reads it);
+/// the eye's joint axes; and, when the eye runs inside a Simbody system, that
+/// system's state and the eye (for sensors elsewhere in a larger model).
 struct ControlInput {
     double time = 0;
     SimTK::Vec3 q{0.0};  ///< rad (add_abd, sup_inf, inc_exc)
     SimTK::Vec3 u{0.0};  ///< rad/s
+    const HeadMotion* head = nullptr;     ///< null: a still head
+    const JointAxes* axes = nullptr;      ///< null: the right eye's (rightEyeAxes())
     const SimTK::State* state = nullptr;  ///< null on the closed-form engine
     const SimbodyEye* eye = nullptr;
 };
@@ -48,6 +52,10 @@ public:
     virtual void breakpoints(double /*t0*/, double /*t1*/, std::vector<Kink>& /*out*/) const {}
     /// The gaze the controller is tracking at time t (rad, rad/s), if any.
     virtual bool desired(double /*t*/, SimTK::Vec3& /*q*/, SimTK::Vec3& /*qdot*/) const { return false; }
+    /// The same, seeing everything the controller sees (a reflex adds to it).
+    virtual bool desired(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qdot) const {
+        return desired(in.time, q, qdot);
+    }
 };
 
 /// The same excitations at all times.

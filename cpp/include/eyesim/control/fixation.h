@@ -36,21 +36,48 @@ void splitExcitations(const SimTK::Vec3& error, Excitations& out);
 void pdExcitations(const PDGains& g, const SimTK::Vec3& desired_q, const SimTK::Vec3& desired_u,
                    const SimTK::Vec3& q, const SimTK::Vec3& u, Excitations& out);
 
+/// The vestibulo-ocular reflex added to a tracked gaze: the eye counter-turns
+/// in the head by `gain` times the head's rotation as the vestibular organs
+/// sensed it `latency` s ago. Each head angle (yaw, pitch, roll: about the
+/// head's y, z, x) maps onto the eye coordinate whose axis lies along it, with
+/// that axis's sign (per eye: a left eye's add_abd turns about -y), the
+/// small-angle form of an eye-in-head rotation opposite the head's. A head
+/// that does not turn leaves it 0; gain 0 turns it off.
+struct Vor {
+    double gain = 0;     ///< 1: full compensation
+    double latency = 0;  ///< s, >= 0
+    /// Its part of the desired q, qdot and qddot at `in` (zero without a head).
+    void desired(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const;
+};
+
+/// Throws std::invalid_argument unless the gains are finite and >= 0 and the
+/// reflex's gain and latency finite and >= 0.
+void validateGains(const PDGains& gains, const Vor& vor = Vor());
+
+/// The signs of the PD law's partials: for axis k with drive e, the muscle
+/// that carries it (splitExcitations) and d(excitation)/d(e) (+-1).
+void activeMuscle(int axis, double e, int& muscle, double& sign);
+
 /// A controller that tracks a desired gaze trajectory with the PD law.
 class PDTracker : public Controller {
 public:
-    explicit PDTracker(const PDGains& gains);
+    explicit PDTracker(const PDGains& gains, const Vor& vor = Vor());
     void computeExcitations(const ControlInput& in, Excitations& out) const override;
     void computeExcitationPartials(const ControlInput& in, ExcitationPartials& out) const override;
     bool desired(double t, SimTK::Vec3& q, SimTK::Vec3& qdot) const override;
+    bool desired(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qdot) const override;
     const PDGains& gains() const { return gains_; }
+    const Vor& vor() const { return vor_; }
 
 protected:
-    /// The desired q, qdot and qddot at t.
+    /// The desired q, qdot and qddot at t (without the reflex).
     virtual void trajectory(double t, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const = 0;
 
 private:
+    // the trajectory and the reflex together
+    void target(const ControlInput& in, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const;
     PDGains gains_;
+    Vor vor_;
 };
 
 /// The released model's FixationController: a sigmoid saccade to a target
@@ -58,7 +85,7 @@ private:
 class FixationController : public PDTracker {
 public:
     FixationController(double horizontal, double vertical, double velocity, double onset,
-                       const PDGains& gains = PDGains());
+                       const PDGains& gains = PDGains(), const Vor& vor = Vor());
 
 protected:
     void trajectory(double t, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const override;
@@ -77,7 +104,8 @@ public:
         double horizontal;  ///< rad (add_abd)
         double vertical;    ///< rad (sup_inf)
     };
-    GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains = PDGains());
+    GazePlan(std::vector<Fixation> fixations, double velocity, const PDGains& gains = PDGains(),
+             const Vor& vor = Vor());
 
 protected:
     void trajectory(double t, SimTK::Vec3& q, SimTK::Vec3& qd, SimTK::Vec3& qdd) const override;

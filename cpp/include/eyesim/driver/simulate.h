@@ -1,4 +1,4 @@
-// Forward dynamics of one eye recorded on an output grid: the one driver loop
+// Forward dynamics of one eye or two on one head, recorded on an output grid: the one driver loop
 // (one failure policy, one stats record, dense output for the grid) over any
 // engine and any integrator. The entry point the Python layer and the CLI use.
 #pragma once
@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "eyesim/control/controller.h"
+#include "eyesim/control/head_motion.h"
+#include "eyesim/control/plant_controller.h"
+#include "eyesim/engines/engine.h"
 #include "eyesim/model/eye_model.h"
 
 namespace eyesim {
@@ -25,10 +28,11 @@ struct SimulationOptions {
     /// rodas4 (default), dopri5: ours, on both engines; rk-merson, rk3,
     /// rk-feldberg, cpodes: Simbody's, on the simbody engine.
     std::string integrator = "rodas4";
-    SimTK::Vec3 initial_q{0.0};  ///< rad
-    SimTK::Vec3 initial_u{0.0};  ///< rad/s
-    /// Initial activations; NaN entries take the equilibrium a = clamp(u(0)).
-    std::array<double, kNumMuscles> initial_activation = {NAN, NAN, NAN, NAN, NAN, NAN};
+    /// How each eye starts (right eye first): q, u, and activations whose NaN
+    /// entries take the equilibrium a = clamp(u(0)).
+    PlantStart initial;
+    /// The head's prescribed rotation; null: a still head.
+    std::shared_ptr<const HeadMotion> head;
     /// Steps allowed before the run stops with a failure; 0: no limit.
     long max_steps = 0;
     /// Whether to compute the muscle outputs (force, fiber and path lengths,
@@ -41,15 +45,20 @@ struct SimulationOptions {
 /// The engine the options resolve to (SimulationOptions::engine).
 std::string resolvedEngine(const SimulationOptions& o);
 
-/// Samples row-major: q[n * 3 + k], force[n * 6 + i]; all arrays are
-/// allocated once for the whole grid. The muscle outputs are empty unless
+/// One eye's samples, row-major: q[n * 3 + k], force[n * 6 + i]; all arrays
+/// are allocated once for the whole grid. The muscle outputs are empty unless
 /// SimulationOptions::outputs.
-struct SimulationResult {
-    std::vector<double> time;
+struct EyeRecord {
     std::vector<double> q, u, tissue_torque, desired_q, desired_u;
     std::vector<double> activation, excitation, force, fiber_length, fiber_velocity, path_length;
-    long samples = 0;          ///< rows recorded (all of them unless the run failed)
     bool has_desired = false;
+};
+
+struct SimulationResult {
+    std::vector<double> time;
+    std::vector<EyeRecord> eyes;     ///< right eye first
+    std::vector<double> head_angles;  ///< n x 3 (yaw, pitch, roll, rad); empty for a still head
+    long samples = 0;                 ///< rows recorded (all of them unless the run failed)
     std::string engine, integrator;
     long steps = 0, rejected_steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0;
     std::string failure;       ///< empty on success; otherwise why the run stopped early
@@ -64,6 +73,9 @@ void validate(const SimulationOptions& o);
 
 /// Integrates; on a failure returns what was recorded so far with `failure`
 /// set. The controller is evaluated continuously.
+SimulationResult simulate(std::vector<EyeModelPtr> eyes, std::shared_ptr<const PlantController> controller,
+                          const SimulationOptions& options);
+/// One eye.
 SimulationResult simulate(EyeModelPtr model, std::shared_ptr<const Controller> controller,
                           const SimulationOptions& options);
 SimulationResult simulate(const Parameters& p, std::shared_ptr<const Controller> controller,

@@ -1,6 +1,6 @@
-// The closed-form engine: the eye's reduced equations (physics/evaluate.h)
-// with the head fixed, and their exact Jacobian. About a microsecond per
-// evaluation.
+// The closed-form engine: each eye's reduced equations (physics/evaluate.h)
+// in the head frame, the head turning as prescribed, and their exact
+// Jacobian. About a microsecond per eye and evaluation.
 #pragma once
 
 #include "eyesim/engines/engine.h"
@@ -11,19 +11,23 @@ namespace eyesim {
 class ClosedFormEngine : public EyeEngine {
 public:
     /// Throws std::invalid_argument for a controller that reads a Simbody state.
+    ClosedFormEngine(std::vector<EyeModelPtr> models, std::shared_ptr<const PlantController> controller,
+                     std::shared_ptr<const HeadMotion> head = nullptr);
+    /// One eye, its controller, a still head.
     ClosedFormEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller);
-    int size() const override { return kStateSize; }
     void derivatives(double t, const double* x, double* xdot) override;
     void jacobian(double t, const double* x, double* dfdx, double* dfdt) override;
     void linearize(double t, const double* x, double* f, double* dfdx, double* dfdt) override;
-    void initialState(double t0, const SimTK::Vec3& q0, const SimTK::Vec3& u0,
-                      const std::array<double, kNumMuscles>& activation, double* x) override;
-    void sample(double t, const double* x, EyeSample& out) override;
+    void initialState(double t0, const PlantStart& start, double* x) override;
+    void sample(double t, const double* x, PlantSample& out) override;
     const char* name() const override { return "closed_form"; }
 
 private:
-    void excitations(double t, const double* x, Excitations& e, ControlInput& in) const;
-    EyeData data_;
+    // the head's rotation at t (null for a still head)
+    const HeadState* headAt(double t);
+    std::array<EyeData, kMaxEyes> data_;
+    HeadState head_state_;
+    double block_[kStateSize * kStateSize], block_t_[kStateSize];
 };
 
 }  // namespace eyesim

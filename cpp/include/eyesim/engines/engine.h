@@ -5,13 +5,15 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <SimTKcommon.h>
 
-#include "eyesim/control/controller.h"
+#include "eyesim/control/head_motion.h"
+#include "eyesim/control/plant_controller.h"
 #include "eyesim/model/eye_model.h"
 
 namespace eyesim {
@@ -54,29 +56,46 @@ struct EyeSample {
     bool has_desired = false;
     SimTK::Vec3 desired_q{0.0}, desired_u{0.0};
 };
+using PlantSample = std::array<EyeSample, kMaxEyes>;
 
+/// How an eye starts: q (rad), u (rad/s) and activations (NaN entries: at
+/// equilibrium with the controller's excitation at the start, a = clamp(u(t0))).
+struct EyeStart {
+    SimTK::Vec3 q{0.0}, u{0.0};
+    std::array<double, kNumMuscles> activation = {NAN, NAN, NAN, NAN, NAN, NAN};
+};
+using PlantStart = std::array<EyeStart, kMaxEyes>;
+
+/// The eyes of a plant (one, or two on one head; state kStateSize per eye,
+/// right eye first), their controller and the head's prescribed rotation.
 class EyeEngine : public OdeSystem {
 public:
-    /// The state at t0 from q0, u0 and activations (NaN entries: at equilibrium
-    /// with the controller's excitation at the start, a = clamp(u(t0))).
-    virtual void initialState(double t0, const SimTK::Vec3& q0, const SimTK::Vec3& u0,
-                              const std::array<double, kNumMuscles>& activation, double* x) = 0;
-    /// The output sample at (t, x).
-    virtual void sample(double t, const double* x, EyeSample& out) = 0;
+    int eyes() const { return static_cast<int>(models_.size()); }
+    int size() const override { return kStateSize * eyes(); }
+    virtual void initialState(double t0, const PlantStart& start, double* x) = 0;
+    /// The output sample of every eye at (t, x).
+    virtual void sample(double t, const double* x, PlantSample& out) = 0;
     virtual const char* name() const = 0;
-    const EyeModel& model() const { return *model_; }
-    const Controller& controller() const { return *controller_; }
-    /// |sup_inf| beyond the joint's singularity guard (checkSingularity).
+    const EyeModel& model(int eye = 0) const { return *models_[static_cast<std::size_t>(eye)]; }
+    const PlantController& controller() const { return *controller_; }
+    const HeadMotion* head() const { return head_.get(); }
+    /// Every eye's joint away from its singularity (checkSingularity).
     void checkState(double t, const double* x) const override;
     /// The controller's kinks, their slope jumps carried through da/du.
     void breakpoints(double t0, double t1, const double* x, std::vector<Breakpoint>& out) override;
 
 protected:
-    EyeEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller);
-    /// Fills the sample's desired trajectory from the controller.
-    void desired(double t, EyeSample& out) const;
-    EyeModelPtr model_;
-    std::shared_ptr<const Controller> controller_;
+    /// Throws std::invalid_argument unless there are 1..kMaxEyes models and the
+    /// controller drives that many eyes.
+    EyeEngine(std::vector<EyeModelPtr> models, std::shared_ptr<const PlantController> controller,
+              std::shared_ptr<const HeadMotion> head);
+    /// The controller's input at (t, x).
+    void input(double t, const double* x, PlantInput& in) const;
+    /// Fills the samples' desired trajectories from the controller.
+    void desired(const PlantInput& in, PlantSample& out) const;
+    std::vector<EyeModelPtr> models_;
+    std::shared_ptr<const PlantController> controller_;
+    std::shared_ptr<const HeadMotion> head_;
     std::vector<Kink> kinks_;
 };
 
@@ -84,8 +103,9 @@ protected:
 void fillSample(const double* x, const Excitations& e, EyeSample& out);
 
 /// "closed_form" or "simbody"; throws std::invalid_argument for another name or
-/// a controller the engine cannot serve.
-std::unique_ptr<EyeEngine> makeEngine(const std::string& name, EyeModelPtr model,
-                                      std::shared_ptr<const Controller> controller);
+/// a plant the engine cannot serve.
+std::unique_ptr<EyeEngine> makeEngine(const std::string& name, std::vector<EyeModelPtr> models,
+                                      std::shared_ptr<const PlantController> controller,
+                                      std::shared_ptr<const HeadMotion> head = nullptr);
 
 }  // namespace eyesim

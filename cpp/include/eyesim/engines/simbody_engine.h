@@ -1,7 +1,8 @@
-// The Simbody engine: the eye as a SimbodyEye under Ground in its own
-// MultibodySystem, so that the right-hand side comes from Simbody's multibody
-// mechanics applied to the kernel's forces (the embedding path, tested
-// against the closed form).
+// The Simbody engine: the eye as a SimbodyEye in its own MultibodySystem,
+// under Ground or, when the head turns, under a head body whose rotation is
+// prescribed (a Gimbal with a Motion), so that the right-hand side comes from
+// Simbody's multibody mechanics applied to the kernel's forces (the embedding
+// path, tested against the closed form). One eye.
 #pragma once
 
 #include <Simbody.h>
@@ -13,16 +14,18 @@ namespace eyesim {
 
 class SimbodyEngine : public EyeEngine {
 public:
+    /// Throws std::invalid_argument for more than one eye.
+    SimbodyEngine(std::vector<EyeModelPtr> models, std::shared_ptr<const PlantController> controller,
+                  std::shared_ptr<const HeadMotion> head = nullptr);
+    /// One eye, its controller, a still head.
     SimbodyEngine(EyeModelPtr model, std::shared_ptr<const Controller> controller);
-    int size() const override { return kStateSize; }
     /// Through realize(Stage::Acceleration).
     void derivatives(double t, const double* x, double* xdot) override;
     /// The kernel's exact Jacobian (the same physics), or central differences
     /// of derivatives() for a controller that reads the Simbody state.
     void jacobian(double t, const double* x, double* dfdx, double* dfdt) override;
-    void initialState(double t0, const SimTK::Vec3& q0, const SimTK::Vec3& u0,
-                      const std::array<double, kNumMuscles>& activation, double* x) override;
-    void sample(double t, const double* x, EyeSample& out) override;
+    void initialState(double t0, const PlantStart& start, double* x) override;
+    void sample(double t, const double* x, PlantSample& out) override;
     const char* name() const override { return "simbody"; }
 
     // For Simbody's own integrators (integrators/simbody_integrator.h).
@@ -39,6 +42,7 @@ private:
     SimTK::MultibodySystem system_;
     SimTK::SimbodyMatterSubsystem matter_;
     SimTK::GeneralForceSubsystem forces_;
+    SimTK::MobilizedBody head_body_;  // Ground for a still head
     SimbodyEye eye_;
     SimTK::State state_;
     EyeData data_;

@@ -10,6 +10,7 @@
 #include <Simbody.h>
 
 #include "eyesim/control/controller.h"
+#include "eyesim/control/head_motion.h"
 #include "eyesim/model/eye_model.h"
 #include "eyesim/physics/evaluate.h"
 
@@ -37,6 +38,10 @@ public:
     /// stored in the state (setExcitations) are used.
     void setController(std::shared_ptr<const Controller> controller);
     std::shared_ptr<const Controller> controller() const;
+    /// The head's prescribed rotation a controller's vestibular sense reads
+    /// (ControlInput::head; the Vor of fixation.h). It does not move the head:
+    /// the head is the parent body, moved by its own mobilizer.
+    void setHeadMotion(std::shared_ptr<const HeadMotion> head);
 
     // State access. Coordinates in rad, speeds in rad/s (u = qdot).
     double coordinate(const SimTK::State& s, int k) const;

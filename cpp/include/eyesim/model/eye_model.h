@@ -44,10 +44,14 @@ public:
     const Parameters& parameters() const { return p_; }
     const MuscleParameters& muscle(int i) const { return p_.muscles[static_cast<std::size_t>(i)]; }
     const MuscleCurves& curves(int i) const { return curves_[static_cast<std::size_t>(i)]; }
+    /// The pulley side at primary position (and at every q for a fixed pulley).
     const PulleySide& pulley(int i) const { return pulley_[static_cast<std::size_t>(i)]; }
+    bool pulleyMoves(int i) const { return muscle(i).pulley_motion.kind != PulleyMotion::Kind::Fixed; }
+    bool anyPulleyMoves() const { return anyMoves_; }
     const PathEnd& insertionEnd(int i) const { return insertion_[static_cast<std::size_t>(i)]; }
     double sphereRadius(int i) const { return radius_[static_cast<std::size_t>(i)]; }
     double inertia() const { return inertia_; }  ///< kg m^2, isotropic
+    const std::array<SimTK::Vec3, 3>& axes() const { return p_.joint_axes; }
     int stateSize() const { return kStateSize; }
 
 private:
@@ -57,6 +61,7 @@ private:
     std::array<PathEnd, kNumMuscles> insertion_;
     std::array<double, kNumMuscles> radius_{};
     double inertia_ = 0;
+    bool anyMoves_ = false;
 };
 
 using EyeModelPtr = std::shared_ptr<const EyeModel>;

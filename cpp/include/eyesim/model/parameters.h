@@ -14,6 +14,8 @@
 
 #include <SimTKcommon.h>
 
+#include "eyesim/model/function.h"
+
 namespace eyesim {
 
 constexpr int kNumMuscles = 6;
@@ -28,6 +30,16 @@ const char* muscleName(int i);
 const char* coordinateName(int k);
 
 /// How the length of a wrapped arc is measured.
+/// Exact: a moving pulley's generalized forces are -T dL/dP . dP/dq (the
+/// virtual work of the path, so the moment arm is -dL/dq), and beyond its
+/// coordinate's range the pulley stands still. OpenSim: as OpenSim 4.6 computes
+/// them, which skips every path segment whose two ends are on one body (its
+/// GeometryPath::addInEquivalentForces), dropping the origin-to-pulley
+/// segment's share of the pulley's work, and differentiates the functions at
+/// the unclamped coordinate; its lengths and lengthening speeds are the exact
+/// ones.
+enum class MovingPointRule { Exact, OpenSim };
+
 enum class WrapArc {
     Geodesic,       ///< exact great-circle arc (default)
     OpenSimChords,  ///< OpenSim's WrapEllipsoid rule: N = floor(chord / 1 mm) equal chords
@@ -65,10 +77,31 @@ struct ForceVelocityParameters {
     double eccentric_curviness = 0.9;
 };
 
+/// How a muscle's pulley moves with the eye (it is fixed in the head unless
+/// told otherwise).
+struct PulleyMotion {
+    enum class Kind {
+        Fixed,
+        /// OpenSim's MovingPathPoint: x, y and z of the pulley (m, head frame)
+        /// are functions of one coordinate, evaluated at that coordinate
+        /// clamped to its range (as OpenSim 4.6 does).
+        Functions,
+        /// Active pulleys (Demer et al. 2000; Kono, Clark & Demer 2002): the
+        /// pulley turns about the globe centre by `gain` times the first two
+        /// joint rotations (horizontal and vertical gaze); 0 is a fixed
+        /// pulley, 0.5 the half-angle behaviour of the active-pulley hypothesis.
+        Follows,
+    };
+    Kind kind = Kind::Fixed;
+    int coordinate = 0;                ///< Functions: the coordinate all three follow
+    std::array<Function, 3> location;  ///< Functions: x(q), y(q), z(q), m
+    double gain = 0;                   ///< Follows
+};
+
 struct MuscleParameters {
     std::string name;
     SimTK::Vec3 origin{0.0};     ///< m, fixed in the head
-    SimTK::Vec3 pulley{0.0};     ///< m, fixed in the head
+    SimTK::Vec3 pulley{0.0};     ///< m, in the head; at primary position if it moves (PulleyMotion)
     SimTK::Vec3 insertion{0.0};  ///< m, fixed in the globe
     int wrap_sphere = 0;         ///< index into Parameters::wrap_spheres
     double max_isometric_force = 1.0;        ///< N
@@ -80,6 +113,7 @@ struct MuscleParameters {
     ActiveForceLengthParameters active_force_length;
     PassiveForceLengthParameters passive_force_length;
     ForceVelocityParameters force_velocity;
+    PulleyMotion pulley_motion;
 };
 
 /// A wrap sphere fixed in the globe and centred on it (as in the released
@@ -113,6 +147,15 @@ struct Parameters {
     std::array<WrapSphere, 2> wrap_spheres;  ///< recti, obliques
     TissueParameters tissue;
     WrapArc wrap_arc = WrapArc::Geodesic;
+    /// How a moving pulley's motion enters the forces (PulleyMotion::Functions).
+    MovingPointRule moving_point_rule = MovingPointRule::Exact;
+    /// The joint's axes, body-fixed sequence (physics/globe.h): the right eye's
+    /// (y, z, x); a mirrored left eye's (-y, z, -x).
+    std::array<SimTK::Vec3, 3> joint_axes = {SimTK::Vec3(0, 1, 0), SimTK::Vec3(0, 0, 1), SimTK::Vec3(1, 0, 0)};
+    /// Coordinate ranges (rad), as the released model declares them: they do
+    /// not limit the dynamics; moving pulleys clamp their coordinate to them.
+    std::array<std::array<double, 2>, 3> coordinate_ranges = {{{-0.698132, 0.698132}, {-0.698132, 0.698132},
+                                                               {-0.174533, 0.174533}}};
 };
 
 /// The model of Filip, Stanev & Moustakas (2018), with the SO path as in the
@@ -123,6 +166,13 @@ Parameters upat();
 /// Cheap: it checks the values (curve parameters included) without building
 /// anything; EyeModel builds the curves once.
 void validate(const Parameters& p);
+
+/// The mirror image of an eye across the head's midsagittal plane (z -> -z):
+/// the points and the pulleys' motion mirrored, and the joint axes n -> -M n
+/// (M = diag(1, 1, -1)) so that the coordinates keep their anatomical
+/// meaning; its lengths and moment arms at q equal the original's at q, and
+/// R_mirrored(q) = M R(q) M. The right eye's mirror image is a left eye.
+Parameters mirrored(const Parameters& p);
 
 // -- the schema: every scalar field, its name and its unit, in one list ---------
 // v(name, field, unit) is called for each field; the bindings and the JSON

@@ -1,15 +1,19 @@
-// The one evaluation of the eye's physics: for a state (q, u, activations)
-// and the excitations, the six paths, fiber states and tensions, the muscle
-// and tissue generalized forces, the globe's accelerations and the activation
-// rates; and, on request, the exact Jacobian of all of it. Kinematics, moment
-// arms, statics, result outputs, the closed-form engine and the Simbody force
-// element all call these functions (free functions over model + data, as
-// Pinocchio's algorithms).
+// The one evaluation of the eye's physics: for a state (q, u, activations),
+// the excitations and the head's rotation, the six paths, fiber states and
+// tensions, the muscle and tissue generalized forces, the globe's
+// accelerations and the activation rates; and, on request, the exact Jacobian
+// of all of it. Kinematics, moment arms, statics, result outputs, the
+// closed-form engine and the Simbody force element all call these functions
+// (free functions over model + data, as Pinocchio's algorithms).
 //
-// The mechanics: the globe is an isotropic sphere, so with w = J(q) u its
-// equations of motion are I J^T (J udot + Jdot u) = G(q, u, a) + Q(q, u),
-// where G = -sum_i T_i dL_i/dq are the muscles' generalized forces and Q the
-// tissue's: udot = (J^T J)^-1 (G + Q) / I - J^-1 Jdot u.
+// The mechanics: the globe is an isotropic sphere turning in the head frame
+// with w = J(q) u; the head turns with angular velocity W (head frame), so
+// the globe's absolute angular velocity is W + w and Euler's equations read
+// I (J udot + Jdot u + dW/dt + W x w) = J^-T (G + Q), where G = -sum_i T_i
+// dL_i/dq are the muscles' generalized forces and Q the tissue's:
+// udot = J^-1 (J^-T (G + Q) / I - Jdot u - dW/dt - W x w). The muscles pull
+// relative to the head (origins and pulleys move with it), so a turning head
+// enters through these frame terms alone.
 #pragma once
 
 #include <array>
@@ -26,18 +30,35 @@ namespace eyesim {
 
 using Excitations = std::array<double, kNumMuscles>;
 
+/// The head's rotation in the world, in the head frame: its angular
+/// velocity, acceleration and the acceleration's rate (for the Jacobian's
+/// time derivative). Zero for a still head.
+struct HeadState {
+    SimTK::Vec3 angular_velocity{0.0};      ///< rad/s
+    SimTK::Vec3 angular_acceleration{0.0};  ///< rad/s^2
+    SimTK::Vec3 angular_jerk{0.0};          ///< rad/s^3
+};
+
 struct MuscleData {
     SimTK::Vec3 insertion{0.0};   ///< m, head frame
+    PulleySide pulley;            ///< the pulley at this q (the fixed one unless it moves)
     PathState path;
-    SimTK::Vec3 moment_arm{0.0};  ///< m, -dL/dq of the geodesic length (OpenSim's sign)
+    SimTK::Vec3 moment_arm{0.0};  ///< m, -dL/dq of the geodesic length (OpenSim's sign), the pulley's motion included
+                                  ///< (under MovingPointRule::OpenSim, OpenSim's value: the forces use it)
+    SimTK::Vec3 dlength{0.0};     ///< dL/dq, the true gradient (speed = dlength . u)
     double speed = 0;             ///< m/s, dL/dt
+    SimTK::Vec3 dL_dP_force{0.0}; ///< the pulley's generalized force per unit tension and dP: -dL/dP (exact), or OpenSim's share
     FiberState fiber;
     double excitation = 0;        ///< as the muscle sees it, clamped to [0, 1]
     double activation_rate = 0;   ///< 1/s
     // for the Jacobian
     SimTK::Mat33 dr_dq = zero33();      ///< columns: d(insertion)/dq_k = J_k x insertion
-    SimTK::Vec3 dlength_dq{0.0};  ///< gradient of the rule length (fiber length)
+    SimTK::Mat33 dP_dq = zero33();      ///< columns: d(pulley)/dq_k
+    std::array<SimTK::Mat33, 3> d2P_dq{{zero33(), zero33(), zero33()}};  ///< d2P_dq[l].col(k) = d2P/dq_k dq_l
+    SimTK::Vec3 dlength_dq{0.0};        ///< gradient of the rule length (fiber length)
     SimTK::Mat33 hessian = zero33();    ///< d2L/dq2 of the geodesic length
+    SimTK::Mat33 force_jacobian = zero33();  ///< (k, l): d(-moment_arm_k)/dq_l (the hessian but for OpenSim's rule)
+    double dactivation_rate_de = 0;     ///< d(da/dt)/d(raw excitation)
 };
 
 /// Everything one evaluation computes (reused between calls, no allocation).
@@ -46,16 +67,19 @@ struct EyeData {
     std::array<MuscleData, kNumMuscles> muscle;
     SimTK::Vec3 muscle_force{0.0};  ///< N m, generalized forces of all six muscles
     SimTK::Vec3 tissue_force{0.0};  ///< N m
+    SimTK::Vec3 frame_terms{0.0};   ///< rad/s^2: Jdot u + dW/dt + W x w (what J udot loses to them)
     SimTK::Vec3 udot{0.0};          ///< rad/s^2
 };
 
 /// Paths and moment arms at gaze q (the speeds too, from u). order 2 adds
-/// what the Jacobian needs (path Hessians).
+/// what the Jacobian needs (path Hessians, the pulleys' second derivatives).
 void evaluateKinematics(const EyeModel& m, const SimTK::Vec3& q, const SimTK::Vec3& u, int order, EyeData& d);
 
 /// The state derivative xdot (kStateSize) at x with raw excitations e (clamped
-/// here; std::runtime_error if one is not finite). Fills d.
-void evaluateDynamics(const EyeModel& m, const double* x, const Excitations& e, EyeData& d, double* xdot);
+/// here; std::runtime_error if one is not finite) and the head's rotation
+/// (null: a still head). Fills d.
+void evaluateDynamics(const EyeModel& m, const double* x, const Excitations& e, EyeData& d, double* xdot,
+                      const HeadState* head = nullptr);
 
 /// How the excitations depend on time and state (the controller's part of
 /// the Jacobian): rows are muscles.
@@ -65,10 +89,10 @@ struct ExcitationPartials {
 };
 
 /// xdot and its exact Jacobian dxdot/dx (row-major kStateSize x kStateSize)
-/// and dxdot/dt at x with excitations e, whose partials are `de`. Fills d as
-/// evaluateDynamics does.
+/// and dxdot/dt at x with excitations e, whose partials are `de`, and the
+/// head's rotation. Fills d as evaluateDynamics does.
 void evaluateJacobian(const EyeModel& m, const double* x, const Excitations& e, const ExcitationPartials& de,
-                      EyeData& d, double* xdot, double* dfdx, double* dfdt);
+                      EyeData& d, double* xdot, double* dfdx, double* dfdt, const HeadState* head = nullptr);
 
 /// The muscle and tissue outputs at n states (q, u: n x 3; activations: n x 6,
 /// row-major), each array row-major: what a result reports besides the states.

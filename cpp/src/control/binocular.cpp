@@ -1,0 +1,173 @@
+#include "eyesim/control/binocular.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace eyesim {
+
+using SimTK::Vec3;
+using SimTK::Vec4;
+
+namespace {
+
+// version = v_R x_R + v_L x_L, vergence = c_R x_R + c_L x_L per axis
+// (horizontal, vertical), and the inverse map x_i = alpha_i version + beta_i
+// vergence: how each eye receives the two commands.
+struct Split {
+    double v[2], c[2], alpha[2], beta[2];
+};
+constexpr Split kSplit[2] = {
+    {{-0.5, 0.5}, {1, 1}, {-1, 1}, {0.5, 0.5}},     // horizontal: add_abd
+    {{0.5, 0.5}, {1, -1}, {1, 1}, {0.5, -0.5}},     // vertical: sup_inf
+};
+
+}  // namespace
+
+Vec4 versionVergence(const Vec3& right, const Vec3& left) {
+    Vec4 out;
+    for (int a = 0; a < 2; ++a) {
+        const Split& s = kSplit[a];
+        out[a] = s.v[0] * right[a] + s.v[1] * left[a];
+        out[2 + a] = s.c[0] * right[a] + s.c[1] * left[a];
+    }
+    return out;
+}
+
+BinocularFixation::BinocularFixation(std::vector<Target> targets, const BinocularGeometry& g, const Options& o)
+    : o_(o) {
+    if (targets.empty()) throw std::invalid_argument("binocular fixation needs at least one target");
+    if (!(std::isfinite(o.version_velocity) && o.version_velocity > 0))
+        throw std::invalid_argument("version velocity must be finite and > 0");
+    if (!(std::isfinite(o.vergence_velocity) && o.vergence_velocity > 0))
+        throw std::invalid_argument("vergence velocity must be finite and > 0");
+    validateGains(o.version, o.vor);
+    validateGains(o.vergence, o.vor);
+    Vec4 last(0);
+    double lastOnset = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+        const Target& t = targets[k];
+        if (!(std::isfinite(t.onset) && t.onset > lastOnset))
+            throw std::invalid_argument("binocular fixation onsets must be finite and strictly increasing");
+        lastOnset = t.onset;
+        std::array<Vec3, 2> q;
+        for (int i = 0; i < 2; ++i) {
+            const Vec3 d = t.point - g.centre[i];
+            try {
+                const SimTK::Vec2 ab = gazeAngles(g.axes[i], d);
+                q[i] = Vec3(ab[0], ab[1], 0);
+            } catch (const std::domain_error& e) {
+                std::ostringstream os;
+                os << "target " << k << " at (" << t.point[0] << ", " << t.point[1] << ", " << t.point[2]
+                   << ") m: the " << (i == 0 ? "right" : "left") << " eye cannot look at it (" << e.what() << ")";
+                throw std::invalid_argument(os.str());
+            }
+        }
+        const Vec4 x = versionVergence(q[0], q[1]);
+        for (int a = 0; a < 4; ++a)
+            steps_[a].push_back({x[a] - last[a], a < 2 ? o.version_velocity : o.vergence_velocity, t.onset});
+        last = x;
+    }
+}
+
+void BinocularFixation::plan(double t, Vec4& x, Vec4& xd, Vec4& xdd) const {
+    x = xd = xdd = Vec4(0);
+    for (int a = 0; a < 4; ++a)
+        for (const SigmoidStep& s : steps_[a]) {
+            double v, vd, vdd;
+            s.evaluate(t, v, vd, vdd);
+            x[a] += v;
+            xd[a] += vd;
+            xdd[a] += vdd;
+        }
+}
+
+void BinocularFixation::targets(const PlantInput& in, std::array<Vec3, 2>& q, std::array<Vec3, 2>& qd,
+                                std::array<Vec3, 2>& qdd) const {
+    Vec4 x, xd, xdd;
+    plan(in.eye[0].time, x, xd, xdd);
+    for (int i = 0; i < 2; ++i) {
+        o_.vor.desired(in.eye[i], q[i], qd[i], qdd[i]);
+        for (int a = 0; a < 2; ++a) {
+            const Split& s = kSplit[a];
+            q[i][a] += s.alpha[i] * x[a] + s.beta[i] * x[2 + a];
+            qd[i][a] += s.alpha[i] * xd[a] + s.beta[i] * xd[2 + a];
+            qdd[i][a] += s.alpha[i] * xdd[a] + s.beta[i] * xdd[2 + a];
+        }
+    }
+}
+
+bool BinocularFixation::desired(const PlantInput& in, int eye, Vec3& q, Vec3& qd) const {
+    std::array<Vec3, 2> dq, dqd, dqdd;
+    targets(in, dq, dqd, dqdd);
+    q = dq[eye];
+    qd = dqd[eye];
+    return true;
+}
+
+void BinocularFixation::computeExcitations(const PlantInput& in, PlantExcitations& out) const {
+    std::array<Vec3, 2> dq, dqd, dqdd;
+    targets(in, dq, dqd, dqdd);
+    const PDGains& V = o_.version;
+    const PDGains& C = o_.vergence;
+    const double kpV[2] = {V.kp_horizontal, V.kp_vertical}, kdV[2] = {V.kd_horizontal, V.kd_vertical};
+    const double kpC[2] = {C.kp_horizontal, C.kp_vertical}, kdC[2] = {C.kd_horizontal, C.kd_vertical};
+    std::array<Vec3, 2> e;
+    for (int a = 0; a < 2; ++a) {
+        const Split& s = kSplit[a];
+        // the version and vergence errors of the two eyes together
+        auto combine = [&](const double* w, auto&& of) { return w[0] * of(0) + w[1] * of(1); };
+        const double eV = kpV[a] * combine(s.v, [&](int i) { return dq[i][a] - in.eye[i].q[a]; }) +
+                          kdV[a] * combine(s.v, [&](int i) { return dqd[i][a] - in.eye[i].u[a]; });
+        const double eC = kpC[a] * combine(s.c, [&](int i) { return dq[i][a] - in.eye[i].q[a]; }) +
+                          kdC[a] * combine(s.c, [&](int i) { return dqd[i][a] - in.eye[i].u[a]; });
+        for (int i = 0; i < 2; ++i) e[i][a] = s.alpha[i] * eV + s.beta[i] * eC;
+    }
+    for (int i = 0; i < 2; ++i) {
+        e[i][2] = V.kp_torsion * (dq[i][2] - in.eye[i].q[2]) + V.kd_torsion * (dqd[i][2] - in.eye[i].u[2]);
+        splitExcitations(e[i], out[i]);
+    }
+}
+
+void BinocularFixation::computeExcitationPartials(const PlantInput& in, PlantPartials& out) const {
+    std::array<Vec3, 2> dq, dqd, dqdd;
+    targets(in, dq, dqd, dqdd);
+    const PDGains& V = o_.version;
+    const PDGains& C = o_.vergence;
+    const double kpV[2] = {V.kp_horizontal, V.kp_vertical}, kdV[2] = {V.kd_horizontal, V.kd_vertical};
+    const double kpC[2] = {C.kp_horizontal, C.kp_vertical}, kdC[2] = {C.kd_horizontal, C.kd_vertical};
+    out = {};
+    for (int a = 0; a < 2; ++a) {
+        const Split& s = kSplit[a];
+        double eV = 0, eC = 0, eVt = 0, eCt = 0;
+        for (int i = 0; i < 2; ++i) {
+            const double pe = dq[i][a] - in.eye[i].q[a], ve = dqd[i][a] - in.eye[i].u[a];
+            eV += s.v[i] * (kpV[a] * pe + kdV[a] * ve);
+            eC += s.c[i] * (kpC[a] * pe + kdC[a] * ve);
+            eVt += s.v[i] * (kpV[a] * dqd[i][a] + kdV[a] * dqdd[i][a]);
+            eCt += s.c[i] * (kpC[a] * dqd[i][a] + kdC[a] * dqdd[i][a]);
+        }
+        for (int i = 0; i < 2; ++i) {
+            int muscle;
+            double sign;
+            activeMuscle(a, s.alpha[i] * eV + s.beta[i] * eC, muscle, sign);
+            for (int j = 0; j < 2; ++j) {
+                out[i][j].dq(muscle, a) = -sign * (s.alpha[i] * kpV[a] * s.v[j] + s.beta[i] * kpC[a] * s.c[j]);
+                out[i][j].du(muscle, a) = -sign * (s.alpha[i] * kdV[a] * s.v[j] + s.beta[i] * kdC[a] * s.c[j]);
+            }
+            out[i][i].dt[muscle] += sign * (s.alpha[i] * eVt + s.beta[i] * eCt);
+        }
+    }
+    for (int i = 0; i < 2; ++i) {
+        const double e = V.kp_torsion * (dq[i][2] - in.eye[i].q[2]) + V.kd_torsion * (dqd[i][2] - in.eye[i].u[2]);
+        int muscle;
+        double sign;
+        activeMuscle(2, e, muscle, sign);
+        out[i][i].dq(muscle, 2) = -sign * V.kp_torsion;
+        out[i][i].du(muscle, 2) = -sign * V.kd_torsion;
+        out[i][i].dt[muscle] += sign * (V.kp_torsion * dqd[i][2] + V.kd_torsion * dqdd[i][2]);
+    }
+}
+
+}  // namespace eyesim
